@@ -1,0 +1,89 @@
+"""Lanes and the lane graph of a road network, independent of how they were loaded."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from occsim.road.polyline import Polyline
+
+
+@dataclass(frozen=True, eq=False)
+class Lane:
+    """One lane (including SUMO's internal junction lanes), in its direction of travel.
+
+    Attributes:
+        id: SUMO lane id, e.g. ``"E0_0"`` or ``":J_3_0"``.
+        edge_id: id of the edge the lane belongs to.
+        index: lane index within the edge (0 = rightmost).
+        centre: centreline in the direction of travel, with elevation.
+        width: lane width [m].
+        speed_limit: legal speed [m/s].
+        successors: ids of lanes reachable directly from the end of this lane.
+        predecessors: ids of lanes that lead directly into this lane.
+        is_internal: True for a lane inside a junction.
+        left_neighbour: id of the lane to the left in the same direction, if any.
+        opposite: id of the opposite-direction lane sharing this lane's left edge, if any.
+    """
+
+    id: str
+    edge_id: str
+    index: int
+    centre: Polyline
+    width: float
+    speed_limit: float
+    successors: tuple[str, ...]
+    predecessors: tuple[str, ...]
+    is_internal: bool
+    left_neighbour: str | None = None
+    opposite: str | None = None
+
+    @property
+    def length(self) -> float:
+        """Horizontal centreline length [m]."""
+        return self.centre.length
+
+
+@dataclass(frozen=True, eq=False)
+class RoadNetwork:
+    """All lanes of a network plus the junction areas.
+
+    Attributes:
+        lanes: lane id -> Lane.
+        junction_shapes: junction id -> (M, 2) outline [m] (non-internal, non-dead-end junctions).
+        edge_lanes: edge id -> lane ids ordered by index (rightmost first).
+    """
+
+    lanes: Mapping[str, Lane]
+    junction_shapes: Mapping[str, np.ndarray]
+    edge_lanes: Mapping[str, tuple[str, ...]]
+
+    def lane(self, lane_id: str) -> Lane:
+        try:
+            return self.lanes[lane_id]
+        except KeyError:
+            raise KeyError(f"lane {lane_id!r} is not in the network") from None
+
+    def has_edge(self, edge_id: str) -> bool:
+        return edge_id in self.edge_lanes
+
+    @property
+    def has_elevation(self) -> bool:
+        """True when any lane's centreline is not flat (terrain occlusion is then computed)."""
+        zs = np.concatenate([ln.centre.z for ln in self.lanes.values()])
+        return bool(np.ptp(zs) > 1e-6)
+
+    def connecting_lane(self, from_lane: str, to_edge: str) -> list[str]:
+        """The chain of internal lanes leading from ``from_lane`` onto ``to_edge``, plus the
+        first lane of ``to_edge`` reached: e.g. ``[":J_3_0", "J2W_0"]``. Empty if none."""
+        frontier: list[list[str]] = [[s] for s in self.lanes[from_lane].successors]
+        while frontier:
+            path = frontier.pop(0)
+            last = self.lanes[path[-1]]
+            if last.edge_id == to_edge:
+                return path
+            if last.is_internal and len(path) < 6:
+                frontier.extend(path + [s] for s in last.successors)
+        return []

@@ -1,0 +1,83 @@
+"""The ego route's reference path: Frenet frame along the lanes the ego drives."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from occsim.road.lanes import RoadNetwork
+from occsim.road.polyline import Polyline, concatenate
+
+
+@dataclass(frozen=True, eq=False)
+class Route:
+    """The reference path of an ego route.
+
+    ``l = 0`` is the centreline of the route's rightmost lanes (junction internal lanes
+    included); ``l > 0`` is to the left, so on an undivided road the oncoming lane's
+    centre is at ``l = +lane width``.
+
+    Attributes:
+        edges: the route's edge ids in driving order.
+        lane_ids: lanes along the path in order (internal lanes included).
+        lane_start_s: (K,) path arc length where each lane begins [m].
+        path: the reference polyline (horizontal arc length ``s``) with elevation.
+    """
+
+    edges: tuple[str, ...]
+    lane_ids: tuple[str, ...]
+    lane_start_s: np.ndarray
+    path: Polyline
+
+    @property
+    def length(self) -> float:
+        return self.path.length
+
+    def lane_index_at(self, s) -> np.ndarray:
+        """Index into ``lane_ids`` of the route lane at path arc length ``s``."""
+        return np.clip(np.searchsorted(self.lane_start_s, s, side="right") - 1, 0, len(self.lane_ids) - 1)
+
+    def lane_at(self, s: float) -> tuple[str, float]:
+        """(lane id, arc length along that lane) at path arc length ``s``."""
+        k = int(self.lane_index_at(s))
+        return self.lane_ids[k], float(s - self.lane_start_s[k])
+
+    def path_s(self, lane_id: str, lane_s: float) -> float:
+        """Path arc length of a point ``lane_s`` along route lane ``lane_id``."""
+        try:
+            k = self.lane_ids.index(lane_id)
+        except ValueError:
+            raise KeyError(f"lane {lane_id!r} is not on the route") from None
+        return float(self.lane_start_s[k] + lane_s)
+
+
+def build_route(net: RoadNetwork, edges: tuple[str, ...] | list[str]) -> Route:
+    """Chain the rightmost lane of each edge through the junction lanes joining them.
+
+    Raises ValueError naming the first edge that is unknown or not reachable from its
+    predecessor.
+    """
+    edges = tuple(edges)
+    if not edges:
+        raise ValueError("ego.route is empty")
+    for e in edges:
+        if not net.has_edge(e):
+            raise ValueError(f"route edge {e!r} is not in the network")
+    lane_ids = [net.edge_lanes[edges[0]][0]]
+    for prev, nxt in zip(edges, edges[1:]):
+        chain = []
+        for cand in net.edge_lanes[prev]:
+            chain = net.connecting_lane(cand, nxt)
+            if chain:
+                if cand != lane_ids[-1]:
+                    lane_ids[-1] = cand
+                break
+        if not chain:
+            raise ValueError(f"route edge {nxt!r} is not reachable from edge {prev!r}")
+        lane_ids.extend(chain)
+    lines = [net.lane(l).centre for l in lane_ids]
+    starts = np.concatenate([[0.0], np.cumsum([ln.length for ln in lines])[:-1]])
+    path = concatenate(lines)
+    starts.setflags(write=False)
+    return Route(edges=edges, lane_ids=tuple(lane_ids), lane_start_s=starts, path=path)

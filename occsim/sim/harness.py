@@ -1,0 +1,281 @@
+"""The co-simulation harness: a scenario brought to life in SUMO, stepped with ego commands.
+
+Everything SUMO-specific about the scenario objects lives here: vehicle types, insertion,
+parking stops, the ego's ``moveToXY`` actuation and the pursuers' scripted speeds.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from occsim.road.lanes import RoadNetwork
+from occsim.road.route import Route
+from occsim.scenarios.model import Scenario
+from occsim.sim import pursuers as pursuer_rules
+from occsim.sim.session import STEP_LENGTH_S, SumoSession
+from occsim.sim.snapshot import EgoPose, Snapshot, VehicleArrays, VehicleKind
+from occsim.sim.traffic import BACKGROUND_TYPE, write_flow_file
+
+EGO_ID = "ego"
+
+
+@dataclass(frozen=True)
+class EgoCommand:
+    """Target pose and speed of the ego for the next step.
+
+    Attributes:
+        x, y: footprint centre [m].  yaw: heading [rad] CCW from +x.  speed: [m/s].
+    """
+
+    x: float
+    y: float
+    yaw: float
+    speed: float
+
+
+def sumo_angle(yaw: float) -> float:
+    """SUMO angle (degrees clockwise from north) of a yaw (radians CCW from +x)."""
+    return (90.0 - math.degrees(yaw)) % 360.0
+
+
+def yaw_from_sumo(angle_deg):
+    return np.radians(90.0 - np.asarray(angle_deg, dtype=float))
+
+
+class Harness:
+    """Runs one scenario in SUMO. Use as a context manager; ``step`` advances 0.1 s."""
+
+    def __init__(self, scenario: Scenario, net: RoadNetwork, route: Route, seed: int = 0):
+        self.scenario = scenario
+        self.net = net
+        self.route = route
+        self.seed = seed
+        self.dt = STEP_LENGTH_S
+        self._tmp = tempfile.TemporaryDirectory(prefix="occsim_")
+        routes = list(scenario.route_files)
+        if scenario.flows:
+            routes.append(write_flow_file(scenario.flows, Path(self._tmp.name) / "flows.rou.xml",
+                                          end_s=scenario.duration_s + 10.0))
+        self.session = SumoSession(scenario.net_file, scenario.additional_files, tuple(routes), seed)
+        self.ls = None
+        self.t0 = 0.0
+        self.kinds: dict[str, VehicleKind] = {}
+        self.dims: dict[str, tuple[float, float]] = {}
+        self._pursuer_speed: dict[int, float] = {}
+        self._spawned: set[int] = set()
+        self._static_polygons: list[np.ndarray] | None = None
+
+    # -- lifecycle --------------------------------------------------------------------------
+    def __enter__(self) -> "Harness":
+        self.ls = self.session.__enter__()
+        try:
+            self._setup()
+        except Exception:
+            self.session.__exit__(None, None, None)
+            raise
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.session.__exit__(*exc)
+        self._tmp.cleanup()
+
+    def _add_type(self, type_id: str, length: float, width: float, vclass: str = "passenger",
+                  color=(1, 1, 0, 255)) -> None:
+        ls = self.ls
+        ls.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
+        ls.vehicletype.setLength(type_id, length)
+        ls.vehicletype.setWidth(type_id, width)
+        ls.vehicletype.setMinGap(type_id, 0.0)
+        ls.vehicletype.setAccel(type_id, 4.0)
+        ls.vehicletype.setDecel(type_id, 8.0)
+        ls.vehicletype.setEmergencyDecel(type_id, 8.0)
+        ls.vehicletype.setMaxSpeed(type_id, 60.0)
+        ls.vehicletype.setColor(type_id, color)
+
+    def _sumo_pos(self, lane_id: str, s_front: float) -> float:
+        return float(self.net.lane(lane_id).centre.to_3d_length(s_front))
+
+    def _setup(self) -> None:
+        ls, sc = self.ls, self.scenario
+        # Parked vehicles first: SUMO moves them to the roadside one step after insertion,
+        # so they are in place before the episode's first snapshot.
+        for i, p in enumerate(sc.parked):
+            vid, tid = f"parked{i}", f"occsim_parked{i}"
+            self._add_type(tid, p.length_m, p.width_m, vclass="truck", color=(120, 120, 120, 255))
+            lane = self.net.lane(p.lane)
+            ls.route.add(f"parked_route{i}", [lane.edge_id])
+            pos = self._sumo_pos(p.lane, p.pos_m)
+            ls.vehicle.add(vid, f"parked_route{i}", typeID=tid, departPos=str(pos), departSpeed="0",
+                           departLane=str(lane.index))
+            ls.vehicle.setStop(vid, lane.edge_id, pos=pos, laneIndex=lane.index, duration=1e7, flags=1)
+            self.kinds[vid] = VehicleKind.PARKED
+        ls.simulationStep()
+        ego = sc.ego
+        self._add_type("occsim_ego", ego.length_m, ego.width_m, color=(255, 0, 0, 255))
+        ls.route.add("ego_route", list(ego.route))
+        lane0, s0 = self.route.lane_at(ego.start_s + ego.length_m / 2)
+        if lane0 != self.route.lane_ids[0]:
+            raise ValueError("ego.start_s must lie on the route's first edge")
+        ls.vehicle.add(EGO_ID, "ego_route", typeID="occsim_ego", departPos=str(self._sumo_pos(lane0, s0)),
+                       departSpeed=str(ego.start_speed_mps), departLane="0")
+        ls.vehicle.setSpeedMode(EGO_ID, 0)
+        ls.vehicle.setLaneChangeMode(EGO_ID, 0)
+        for i, v in enumerate(sc.vehicles):
+            vid, tid = f"vehicle{i}", f"occsim_vehicle{i}"
+            self._add_type(tid, v.length_m, v.width_m, vclass="truck", color=(0, 150, 0, 255))
+            ls.route.add(f"vehicle_route{i}", list(v.route))
+            first = self.net.edge_lanes[v.route[0]][0]
+            # SUMO inserts without moving it in the insertion step: it stands at pos_m at t = 0
+            pos = self._sumo_pos(first, v.pos_m)
+            ls.vehicle.add(vid, f"vehicle_route{i}", typeID=tid, departPos=str(pos),
+                           departSpeed=str(v.speed_mps), departLane="0")
+            ls.vehicle.setSpeedMode(vid, 32)
+            ls.vehicle.setLaneChangeMode(vid, 0)
+            ls.vehicle.setSpeed(vid, v.speed_mps)
+            self.kinds[vid] = VehicleKind.SCRIPTED
+        for i, p in enumerate(sc.pursuers):
+            self._add_type(f"occsim_pursuer{i}", p.length_m, p.width_m, color=(255, 0, 255, 255))
+            ls.route.add(f"pursuer_route{i}", list(p.route))
+        self.t0 = ls.simulation.getTime() + self.dt
+        self._spawn_due(0.0)
+        self._place_ego_at_start()
+        ls.simulationStep()
+
+    def _place_ego_at_start(self) -> None:
+        e = self.scenario.ego
+        xy = self.route.path.position(e.start_s, 0.0)
+        yaw = float(self.route.path.heading(e.start_s))
+        self._command(EgoCommand(float(xy[0]), float(xy[1]), yaw, e.start_speed_mps))
+
+    def _spawn_due(self, t: float) -> None:
+        ls = self.ls
+        for i, p in enumerate(self.scenario.pursuers):
+            if i in self._spawned or p.spawn_time_s > t + 1e-9:
+                continue
+            vid = f"pursuer{i}"
+            lane = self.net.lane(p.lane)
+            # added before the step that reaches spawn_time_s; insertion does not move it
+            pos = self._sumo_pos(p.lane, p.pos_m)
+            ls.vehicle.add(vid, f"pursuer_route{i}", typeID=f"occsim_pursuer{i}",
+                           departPos=str(pos), departSpeed=str(p.speed_mps), departLane=str(lane.index))
+            ls.vehicle.setSpeedMode(vid, 32)
+            ls.vehicle.setLaneChangeMode(vid, 0)
+            ls.vehicle.setSpeed(vid, p.speed_mps)
+            self._pursuer_speed[i] = p.speed_mps
+            self._spawned.add(i)
+            self.kinds[vid] = VehicleKind.PURSUER
+
+    # -- stepping ---------------------------------------------------------------------------
+    def _command(self, cmd: EgoCommand) -> None:
+        half = self.scenario.ego.length_m / 2
+        fx = cmd.x + half * math.cos(cmd.yaw)
+        fy = cmd.y + half * math.sin(cmd.yaw)
+        self.ls.vehicle.moveToXY(EGO_ID, "", -1, fx, fy, angle=sumo_angle(cmd.yaw), keepRoute=2)
+        self.ls.vehicle.setSpeed(EGO_ID, max(cmd.speed, 0.0))
+
+    @property
+    def time(self) -> float:
+        """Episode time [s] (0 at the first snapshot)."""
+        return round(self.ls.simulation.getTime() - self.t0, 6)
+
+    def _follower_view(self, vid: str, snap: Snapshot | None) -> pursuer_rules.FollowerView | None:
+        if snap is None or snap.ego is None:
+            return None
+        ls = self.ls
+        lane_id = ls.vehicle.getLaneID(vid)
+        if lane_id not in self.net.lanes:
+            return None
+        lane = self.net.lane(lane_id)
+        e = snap.ego
+        s_e, l_e = lane.centre.project(np.array([e.x, e.y]))
+        if abs(float(l_e)) > lane.width / 2 + self.scenario.ego.width_m / 2:
+            return None
+        if math.cos(e.yaw - float(lane.centre.heading(s_e))) < 0.5:
+            return None
+        s_front = float(lane.centre.from_3d_length(ls.vehicle.getLanePosition(vid)))
+        gap = float(s_e) - self.scenario.ego.length_m / 2 - s_front
+        if gap < -0.5:
+            return None  # the ego is not ahead of it
+        return pursuer_rules.FollowerView(gap=gap, ego_speed=e.speed * math.cos(e.yaw - float(lane.centre.heading(s_e))))
+
+    def _drive_pursuers(self, t: float, snap: Snapshot | None) -> None:
+        ls = self.ls
+        present = set(ls.vehicle.getIDList())
+        for i in self._spawned:
+            vid = f"pursuer{i}"
+            if vid not in present:
+                continue
+            p = self.scenario.pursuers[i]
+            lane_id = ls.vehicle.getLaneID(vid)
+            limit = self.net.lane(lane_id).speed_limit if lane_id in self.net.lanes else 50.0
+            v = pursuer_rules.next_speed(p, t - p.spawn_time_s, self._pursuer_speed[i], limit,
+                                         self.scenario.odd, self.dt, self._follower_view(vid, snap))
+            self._pursuer_speed[i] = v
+            ls.vehicle.setSpeed(vid, v)
+
+    def step(self, cmd: EgoCommand, last: Snapshot | None = None) -> Snapshot:
+        """Apply the ego command, drive the pursuers, advance SUMO by one step."""
+        t_next = self.time + self.dt
+        self._spawn_due(t_next)
+        self._drive_pursuers(self.time, last)
+        self._command(cmd)
+        self.ls.simulationStep()
+        return self.snapshot()
+
+    # -- observation -------------------------------------------------------------------------
+    def snapshot(self) -> Snapshot:
+        ls = self.ls
+        ids = [v for v in ls.vehicle.getIDList() if v != EGO_ID]
+        n = len(ids)
+        arr = np.zeros((8, n))  # x, y, z, angle, speed, length, width, lane_s
+        lanes, kinds = [], []
+        for k, vid in enumerate(ids):
+            x, y, z = ls.vehicle.getPosition3D(vid)
+            if vid not in self.dims:
+                self.dims[vid] = (ls.vehicle.getLength(vid), ls.vehicle.getWidth(vid))
+            length, width = self.dims[vid]
+            lane = ls.vehicle.getLaneID(vid)
+            if lane in self.net.lanes:
+                front = float(self.net.lane(lane).centre.from_3d_length(ls.vehicle.getLanePosition(vid)))
+                lane_s = front - length / 2
+            else:
+                lane_s = np.nan
+            arr[:, k] = (x, y, z, ls.vehicle.getAngle(vid), ls.vehicle.getSpeed(vid), length, width, lane_s)
+            lanes.append(lane)
+            kinds.append(self.kinds.get(vid, VehicleKind.BACKGROUND))
+        if n == 0:
+            others = VehicleArrays.empty()
+        else:
+            yaw = yaw_from_sumo(arr[3])
+            # SUMO reports the front bumper; occsim uses the footprint centre
+            cx = arr[0] - arr[5] / 2 * np.cos(yaw)
+            cy = arr[1] - arr[5] / 2 * np.sin(yaw)
+            others = VehicleArrays(tuple(ids), tuple(kinds), cx, cy, arr[2].copy(), yaw, arr[4].copy(),
+                                   arr[5].copy(), arr[6].copy(), tuple(lanes), arr[7].copy())
+        ego = None
+        if EGO_ID in ls.vehicle.getIDList():
+            x, y, z = ls.vehicle.getPosition3D(EGO_ID)
+            yaw = float(yaw_from_sumo(ls.vehicle.getAngle(EGO_ID)))
+            half = self.scenario.ego.length_m / 2
+            ego = EgoPose(x - half * math.cos(yaw), y - half * math.sin(yaw), z, yaw,
+                          ls.vehicle.getSpeed(EGO_ID), ls.vehicle.getLaneID(EGO_ID))
+        sumo_coll = tuple(sorted({c.victim if c.collider == EGO_ID else c.collider
+                                  for c in ls.simulation.getCollisions()
+                                  if EGO_ID in (c.collider, c.victim)}))
+        return Snapshot(t=self.time, ego=ego, others=others, sumo_collisions=sumo_coll)
+
+    def static_polygons(self) -> list[np.ndarray]:
+        """Building-type polygons from the additional files, as (K, 2) arrays (cached)."""
+        if self._static_polygons is None:
+            polys = []
+            for pid in self.ls.polygon.getIDList():
+                shape = np.asarray(self.ls.polygon.getShape(pid), dtype=float)
+                if len(shape) >= 3:
+                    polys.append(shape[:, :2])
+            self._static_polygons = polys
+        return self._static_polygons

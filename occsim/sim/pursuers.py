@@ -1,0 +1,58 @@
+"""Scripted pursuer speeds: the behaviours of DESIGN §1 plus the follower rule."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from occsim.game.odd import ODD
+from occsim.scenarios.model import Behaviour, PursuerSpec
+
+
+@dataclass(frozen=True)
+class FollowerView:
+    """Where the ego is relative to a pursuer that shares its lane and direction.
+
+    Attributes:
+        gap: ego rear minus pursuer front along the pursuer's lane [m].
+        ego_speed: the ego's speed along the lane [m/s].
+    """
+
+    gap: float
+    ego_speed: float
+
+
+def behaviour_accel(spec: PursuerSpec, age_s: float, speed: float, v_max: float, odd: ODD) -> float:
+    """Acceleration [m/s^2] the behaviour asks for ``age_s`` seconds after spawning."""
+    b = spec.behaviour
+    if b is Behaviour.STOPPED:
+        return -odd.d_max
+    if b is Behaviour.CONSTANT:
+        return 0.0
+    if b is Behaviour.MAX_SPEED:
+        return odd.a_max
+    if b is Behaviour.ACCELERATE_LATE:
+        return odd.a_max if age_s >= spec.trigger_s else 0.0
+    if b is Behaviour.BRAKE_THEN_ACCELERATE:
+        return -odd.d_max if age_s < spec.trigger_s else odd.a_max
+    raise ValueError(f"unhandled behaviour {b}")
+
+
+def next_speed(spec: PursuerSpec, age_s: float, speed: float, speed_limit: float, odd: ODD,
+               dt: float, follower: FollowerView | None) -> float:
+    """Speed for the next step: the behaviour within the ODD, overridden by the follower rule.
+
+    Follower rule: a pursuer behind the ego in its own lane and direction brakes at d_max as
+    soon as continuing would leave it unable to stop behind the ego were both to brake at
+    d_max from then on. This is the duty of a follower with no reaction delay, exactly the
+    model the danger zone assumes.
+    """
+    v_max = odd.v_max(speed_limit)
+    a = behaviour_accel(spec, age_s, speed, v_max, odd)
+    v_new = min(max(speed + a * dt, 0.0), v_max)
+    if follower is not None:
+        travelled = 0.5 * (speed + v_new) * dt
+        gap_next = follower.gap - travelled + follower.ego_speed * dt
+        d = odd.d_max
+        if gap_next + follower.ego_speed ** 2 / (2 * d) <= v_new ** 2 / (2 * d) + 0.05:
+            v_new = max(speed - d * dt, 0.0)
+    return v_new

@@ -1,0 +1,124 @@
+"""One episode: SUMO step -> snapshot -> sense -> plan -> ego command, logged per tick."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from occsim.game.ego import EgoLimits, EgoState
+from occsim.planning.base import Observation, PlannerKind
+from occsim.planning.registry import make_planner
+from occsim.road.route import Route, build_route
+from occsim.scenarios.model import Scenario
+from occsim.scenarios.network_check import cached_network
+from occsim.sim.collision import gaps, overlaps, rectangle_corners
+from occsim.sim.harness import EgoCommand, Harness
+from occsim.sim.snapshot import Snapshot, VehicleKind
+from occsim.experiments.metrics import summarise
+
+TRACE_COLUMNS = ["t", "s", "l", "x", "y", "yaw", "v_lon", "v_lat", "a_lon", "a_lat", "mode", "plan_ms",
+                 "visible_fraction", "hidden_len_m", "pursuer_visible", "gap_to_pursuer_m", "collided",
+                 "collision_with", "sumo_collision"]
+
+
+@dataclass(frozen=True, eq=False)
+class EpisodeResult:
+    """Attributes:
+        summary: the flat summary object (summary.json).
+        trace: one row per tick (trace.parquet).
+    """
+
+    summary: dict
+    trace: pd.DataFrame
+
+
+def route_speed_limit(route: Route, net, s: float) -> float:
+    lane_id, _ = route.lane_at(s)
+    return net.lane(lane_id).speed_limit
+
+
+def ego_command(route: Route, state: EgoState) -> EgoCommand:
+    xy = route.path.position(state.s, state.l)
+    yaw = float(route.path.heading(state.s))
+    if state.v_lon > 1e-3 or abs(state.v_lat) > 1e-3:
+        yaw += math.atan2(state.v_lat, max(state.v_lon, 1e-3))
+    return EgoCommand(float(xy[0]), float(xy[1]), yaw, math.hypot(state.v_lon, state.v_lat))
+
+
+def first_junction_s(route: Route, net) -> float | None:
+    for k, lid in enumerate(route.lane_ids):
+        if net.lane(lid).is_internal:
+            return float(route.lane_start_s[k])
+    return None
+
+
+def crest_s(route: Route) -> float | None:
+    z = route.path.z
+    if np.ptp(z) < 1e-6:
+        return None
+    return float(route.path.s[int(np.argmax(z))])
+
+
+def _contacts(snap: Snapshot, ego_len: float, ego_w: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(ego corners, others' corners, overlap mask) from SUMO's reported poses."""
+    e = snap.ego
+    ego = rectangle_corners(e.x, e.y, e.yaw, ego_len, ego_w)[0]
+    o = snap.others
+    rects = rectangle_corners(o.x, o.y, o.yaw, o.length, o.width) if len(o) else np.zeros((0, 4, 2))
+    return ego, rects, overlaps(ego, rects)
+
+
+def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
+                fcd_file: Path | None = None) -> EpisodeResult:
+    wall0 = time.perf_counter()
+    net = cached_network(scenario.net_file)
+    route = build_route(net, scenario.ego.route)
+    limits = EgoLimits(length=scenario.ego.length_m, width=scenario.ego.width_m)
+    planner = make_planner(planner_kind, limits)
+    state = EgoState(s=scenario.ego.start_s, l=0.0, v_lon=scenario.ego.start_speed_mps)
+    rows = []
+    extra = ("--fcd-output", str(fcd_file)) if fcd_file else ()
+    harness = Harness(scenario, net, route, seed=seed)
+    harness.session.extra_args = extra
+    sumo_partners: set[str] = set()
+    with harness as h:
+        snap = h.snapshot()
+        dt = h.dt
+        a_lon = a_lat = 0.0
+        mode = "open_loop"
+        plan_ms = 0.0
+        while True:
+            ego_c, rects, hit = _contacts(snap, limits.length, limits.width)
+            pursuer = np.array([k is VehicleKind.PURSUER for k in snap.others.kind], dtype=bool)
+            gap = float(np.min(gaps(ego_c, rects[pursuer]))) if pursuer.any() else float("nan")
+            sumo_partners.update(snap.sumo_collisions)
+            rows.append((snap.t, state.s, state.l, snap.ego.x, snap.ego.y, snap.ego.yaw, state.v_lon, state.v_lat,
+                         a_lon, a_lat, mode, plan_ms, float("nan"), float("nan"), False, gap, bool(hit.any()),
+                         ",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
+                         bool(snap.sumo_collisions)))
+            if snap.t >= scenario.duration_s - 1e-9 or state.s >= scenario.ego.goal_s:
+                break
+            obs = Observation(t=snap.t, ego=state, speed_limit=route_speed_limit(route, net, state.s))
+            t0 = time.perf_counter()
+            decision = planner.tick(obs, dt)
+            plan_ms = (time.perf_counter() - t0) * 1e3
+            state, a_lon, a_lat, mode = decision.next_state, decision.a_lon, decision.a_lat, decision.mode.value
+            if state.s >= route.length - limits.length:
+                break  # the route ends: nothing more to drive
+            snap = h.step(ego_command(route, state), snap)
+    trace = pd.DataFrame.from_records(rows, columns=TRACE_COLUMNS)
+    summary = {"scenario": scenario.name, "variant": scenario.variant, "planner": planner_kind.value,
+               "seed": int(seed)}
+    summary.update(summarise(trace, start_s=scenario.ego.start_s, goal_s=scenario.ego.goal_s,
+                             junction_s=first_junction_s(route, net), crest_s=crest_s(route),
+                             ego_length=limits.length, overtaken=None))
+    hit_ids = [c for c in trace["collision_with"] if c]
+    summary["collision_with"] = hit_ids[0] if hit_ids else ""
+    summary["sumo_collisions"] = len(sumo_partners)
+    summary["wall_s"] = time.perf_counter() - wall0
+    return EpisodeResult(summary=summary, trace=trace)

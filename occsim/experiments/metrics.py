@@ -1,0 +1,66 @@
+"""Episode summary from the per-tick trace (kept apart from the simulation loop)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+
+def _first_time(t: np.ndarray, mask: np.ndarray) -> float:
+    idx = np.flatnonzero(mask)
+    return float(t[idx[0]]) if len(idx) else float("nan")
+
+
+def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s: float | None,
+              crest_s: float | None, ego_length: float, overtaken: bool | None) -> dict:
+    """Summary fields of DESIGN §5 computable from the trace and route facts.
+
+    Args:
+        junction_s: path arc length where the route's first junction begins (None if none).
+        crest_s: path arc length of the route's highest point (None if flat).
+        overtaken: whether a scripted vehicle that started ahead ended behind the ego with the
+            ego back in its lane (None if the scenario has no scripted vehicle ahead).
+    """
+    t = trace["t"].to_numpy()
+    s = trace["s"].to_numpy()
+    v = np.hypot(trace["v_lon"].to_numpy(), trace["v_lat"].to_numpy())
+    collided = trace["collided"].to_numpy(dtype=bool)
+    goal_mask = s >= goal_s
+    mode = trace["mode"].to_numpy()
+    plan_ms = trace["plan_ms"].to_numpy()
+    gaps = trace["gap_to_pursuer_m"].to_numpy(dtype=float)
+    pv = trace["pursuer_visible"].to_numpy(dtype=bool)
+    out = {
+        "sim_time_s": float(t[-1]) if len(t) else 0.0,
+        "ticks": int(len(trace)),
+        "progress_m": float(s[-1] - start_s) if len(s) else 0.0,
+        "goal_reached": bool(goal_mask.any()),
+        "time_to_goal_s": _first_time(t, goal_mask),
+        "mean_speed_mps": float(v.mean()) if len(v) else float("nan"),
+        "min_speed_mps": float(v.min()) if len(v) else float("nan"),
+        "max_speed_mps": float(v.max()) if len(v) else float("nan"),
+        "collided": bool(collided.any()),
+        "n_collisions": int(np.sum(collided[1:] & ~collided[:-1]) + (collided[0] if len(collided) else 0)),
+        "first_collision_time_s": _first_time(t, collided),
+        "closed_loop_ticks": int(np.sum(mode == "closed_loop")),
+        "mode_switches": int(np.sum(mode[1:] != mode[:-1])) if len(mode) > 1 else 0,
+        "pursuer_detected_time_s": _first_time(t, pv),
+        "min_gap_to_pursuer_m": float(np.nanmin(gaps)) if np.isfinite(gaps).any() else float("nan"),
+        "plan_ms_median": float(np.median(plan_ms)) if len(plan_ms) else float("nan"),
+        "plan_ms_p95": float(np.percentile(plan_ms, 95)) if len(plan_ms) else float("nan"),
+        "plan_ms_max": float(np.max(plan_ms)) if len(plan_ms) else float("nan"),
+    }
+    front = s + ego_length / 2
+    if junction_s is not None:
+        stopped = (v < 0.1) & (front < junction_s)
+        out["stopped_before_junction"] = bool(stopped.any())
+        out["junction_entry_time_s"] = _first_time(t, front >= junction_s)
+    else:
+        out["stopped_before_junction"] = None
+        out["junction_entry_time_s"] = float("nan")
+    if crest_s is not None and len(s) and s.min() <= crest_s <= s.max():
+        out["speed_at_crest_mps"] = float(np.interp(crest_s, s, v))
+    else:
+        out["speed_at_crest_mps"] = float("nan")
+    out["overtake_completed"] = overtaken
+    return out

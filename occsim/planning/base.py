@@ -1,0 +1,96 @@
+"""What every planner takes and returns each tick (the mode machine of Algorithm 1 sits
+behind this interface)."""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+
+from occsim.game.ego import EgoLimits, EgoState
+
+
+class Mode(str, Enum):
+    """Algorithm 1's two modes."""
+
+    OPEN_LOOP = "open_loop"
+    CLOSED_LOOP = "closed_loop"
+
+
+class PlannerKind(str, Enum):
+    HYBRID = "hybrid"
+    BASELINE = "baseline"
+    NAIVE = "naive"
+
+
+@dataclass(frozen=True, eq=False)
+class Observation:
+    """What the ego knows at a tick.
+
+    Attributes:
+        t: time [s].
+        ego: its own Frenet state.
+        speed_limit: legal speed at the ego's position [m/s].
+        observed: observed vehicles (a planner-specific arrays type), or None.
+        visibility: the current field of view on the lanes of interest, or None.
+    """
+
+    t: float
+    ego: EgoState
+    speed_limit: float
+    observed: object = None
+    visibility: object = None
+
+
+@dataclass(frozen=True, eq=False)
+class Decision:
+    """The planner's answer for the next tick.
+
+    Attributes:
+        next_state: the ego's state one tick later, following the plan's exact kinematics.
+        a_lon, a_lat: the accelerations applied over the tick [m/s^2].
+        mode: the mode machine's mode.
+        plan: (K, 5) planned waypoints (t, s, l, v_lon, v_lat), possibly empty.
+        info: planner-specific numbers for the trace (e.g. nodes expanded).
+    """
+
+    next_state: EgoState
+    a_lon: float
+    a_lat: float
+    mode: Mode
+    plan: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))
+    info: dict = field(default_factory=dict)
+
+
+def integrate(state: EgoState, a_lon: float, a_lat: float, dt: float, v_cap: float | None = None) -> EgoState:
+    """Exact double-integrator step with v_lon kept in [0, v_cap] (braking to a stop mid-step
+    stops there rather than reversing)."""
+    v0 = state.v_lon
+    if a_lon < 0 and v0 + a_lon * dt < 0:
+        t_stop = v0 / -a_lon
+        ds = v0 * t_stop / 2
+        v1 = 0.0
+    elif v_cap is not None and a_lon > 0 and v0 + a_lon * dt > v_cap:
+        t_cap = max((v_cap - v0) / a_lon, 0.0)
+        ds = v0 * t_cap + a_lon * t_cap ** 2 / 2 + v_cap * (dt - t_cap)
+        v1 = v_cap
+    else:
+        ds = v0 * dt + a_lon * dt ** 2 / 2
+        v1 = v0 + a_lon * dt
+    l1 = state.l + state.v_lat * dt + a_lat * dt ** 2 / 2
+    return EgoState(s=state.s + ds, l=l1, v_lon=v1, v_lat=state.v_lat + a_lat * dt, t=state.t + dt)
+
+
+class Planner(abc.ABC):
+    """A planner is stepped every simulation tick (0.1 s) and replans on its own schedule."""
+
+    kind: PlannerKind
+
+    def __init__(self, limits: EgoLimits):
+        self.limits = limits
+
+    @abc.abstractmethod
+    def tick(self, obs: Observation, dt: float) -> Decision:
+        """Decide the motion over the next ``dt`` seconds."""

@@ -1,0 +1,389 @@
+"""numba kernels of the hidden-set tracker, on plain arrays.
+
+A hidden set is a float array ``S`` of shape ``(NCOL, N)``: one column per shadow, rows as
+named below, columns sorted by (lane, lo), shadows of one lane disjoint. Anchor ``m`` of a
+shadow is ``(S[T0 + m], S[A0 + m])``: every vehicle whose front is now in the shadow had its
+rear beyond lane position ``a`` (this lane's coordinates, negative on a predecessor) at time
+``t``. Anchors are kept sorted by time, at most ``MAXA`` of them.
+
+The lane graph comes as arrays: ``length``, ``cap`` (top speed on the lane), ``capd`` (top
+speed on the lane or anywhere downstream), ``src``/``sink`` (the lane's start / end touches
+the outside of the graph), successors and predecessors in CSR form. Visible intervals come in
+CSR form too (``vis_off`` of length K+1, sorted disjoint closed ``[vis_lo, vis_hi]``).
+
+The slow, plain-Python reference of ``step_kernel`` (shadows as Python objects, chains
+enumerated path by path) lives with the tests (``tests/game/conftest.py``), which check that
+the two agree on random histories.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+LANE, LO, HI, VHI, OPEN, NANC = 0, 1, 2, 3, 4, 5
+MAXA = 4
+T0 = 6
+A0 = T0 + MAXA
+NCOL = A0 + MAXA
+EPS = 1e-9  # [m] tolerance for "this piece touches the lane end"
+
+
+@njit(cache=True)
+def speed_bound1(D, T, a_max):
+    """Scalar twin of ``speed_bound.speed_bound`` without cap."""
+    if T <= 0.0:
+        return np.inf
+    if D <= 0.0:
+        return 0.0
+    if D >= 0.5 * a_max * T * T:
+        return D / T + 0.5 * a_max * T
+    return np.sqrt(2.0 * a_max * D)
+
+
+@njit(cache=True)
+def max_disp1(v0, T, a_max, v_cap):
+    """Scalar twin of ``speed_bound.max_displacement``."""
+    if T <= 0.0:
+        return 0.0
+    v0 = min(v0, v_cap)
+    tc = min((v_cap - v0) / a_max, T)
+    return v0 * tc + 0.5 * a_max * tc * tc + v_cap * (T - tc)
+
+
+@njit(cache=True)
+def _grow(out, m):
+    bigger = np.empty((NCOL, 2 * out.shape[1] + 8))
+    bigger[:, :m] = out[:, :m]
+    return bigger
+
+
+@njit(cache=True)
+def _store_anchors(S, i, ts, aa, n, now, a_max, l_min):
+    """Write the Pareto-optimal anchors among ``ts[:n], aa[:n]`` into column ``i``: an anchor
+    is redundant if another is at least as old and at least as far forward (it implies it).
+    Beyond MAXA, the loosest one now is dropped, but never the newest (it is the one that
+    becomes tightest later)."""
+    keep = np.ones(n, np.bool_)
+    for m in range(n):
+        for q in range(n):
+            if q != m and keep[q] and ts[q] <= ts[m] and aa[q] >= aa[m]:
+                keep[m] = False
+                break
+    idx = np.argsort(ts[:n] * 1.0, kind="mergesort")
+    sel = np.empty(n, np.int64)
+    k = 0
+    for m in idx:
+        if keep[m]:
+            sel[k] = m
+            k += 1
+    hi = S[HI, i]
+    while k > MAXA:
+        worst, wb = -1, -1.0
+        for q in range(k - 1):  # sel[k-1] is the newest
+            b = speed_bound1(hi - aa[sel[q]] - l_min, now - ts[sel[q]], a_max)
+            if b > wb:
+                worst, wb = q, b
+        for q in range(worst, k - 1):
+            sel[q] = sel[q + 1]
+        k -= 1
+    for q in range(k):
+        S[T0 + q, i] = ts[sel[q]]
+        S[A0 + q, i] = aa[sel[q]]
+    S[NANC, i] = k
+
+
+@njit(cache=True)
+def _propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max):
+    n0, K = S.shape[1], length.shape[0]
+    out = np.empty((NCOL, 2 * (n0 + K) + 8))
+    m = 0
+    st_lane = np.empty(4096, np.int64)
+    st_off = np.empty(4096)
+    row = np.zeros(NCOL)
+    for r in range(n0 + K):
+        if r < n0:
+            row[:] = S[:, r]
+        else:
+            j = r - n0
+            if not src[j]:
+                continue
+            # the outside of the graph is a permanent shadow ending at the source's start
+            row[:] = 0.0
+            row[LANE], row[VHI], row[OPEN] = j, cap[j], 1.0
+        lane = int(row[LANE])
+        v0 = row[VHI]
+        nh = row[HI] + max_disp1(v0, dt, a_max, capd[lane])
+        v1 = v0 + a_max * dt
+        if m == out.shape[1]:
+            out = _grow(out, m)
+        out[:, m] = row
+        out[HI, m] = min(nh, length[lane])
+        out[VHI, m] = min(v1, cap[lane])
+        m += 1
+        if nh <= length[lane]:
+            continue
+        sp = 0
+        for e in range(succ_off[lane], succ_off[lane + 1]):
+            st_lane[sp], st_off[sp] = succ[e], length[lane]
+            sp += 1
+        while sp > 0:
+            sp -= 1
+            j, off = st_lane[sp], st_off[sp]
+            reach = nh - off
+            if m == out.shape[1]:
+                out = _grow(out, m)
+            out[:, m] = row
+            out[LANE, m], out[LO, m], out[HI, m] = j, 0.0, min(reach, length[j])
+            out[VHI, m], out[OPEN, m] = min(v1, cap[j]), 0.0
+            for q in range(int(row[NANC])):
+                out[A0 + q, m] = row[A0 + q] - off
+            m += 1
+            if reach > length[j]:
+                if sp + succ_off[j + 1] - succ_off[j] > st_lane.shape[0]:
+                    raise ValueError("hidden-set overflow search too deep (a cycle of tiny lanes?)")
+                for e in range(succ_off[j], succ_off[j + 1]):
+                    st_lane[sp], st_off[sp] = succ[e], off + length[j]
+                    sp += 1
+    return out[:, :m].copy()
+
+
+@njit(cache=True)
+def _merge(S, now, stride, a_max, l_min):
+    """Sort by (lane, lo) and fuse overlapping shadows of a lane. An anchor of one member
+    survives only if every other member has an anchor implying it (at least as old, at least
+    as far forward), so the fused anchors hold for all vehicles of the union."""
+    n = S.shape[1]
+    order = np.argsort(S[LANE] * stride + S[LO], kind="mergesort")
+    out = np.empty((NCOL, n))
+    ts = np.empty(MAXA * n + 1)
+    aa = np.empty(MAXA * n + 1)
+    m, c0 = 0, 0
+    while c0 < n:
+        first = order[c0]
+        lane, hi = S[LANE, first], S[HI, first]
+        c1 = c0 + 1
+        while c1 < n and S[LANE, order[c1]] == lane and S[LO, order[c1]] <= hi:
+            hi = max(hi, S[HI, order[c1]])
+            c1 += 1
+        out[:, m] = S[:, first]
+        if c1 > c0 + 1:
+            k = 0
+            for x in range(c0, c1):
+                X = order[x]
+                out[LO, m] = min(out[LO, m], S[LO, X])
+                out[VHI, m] = max(out[VHI, m], S[VHI, X])
+                out[OPEN, m] = max(out[OPEN, m], S[OPEN, X])
+                for p in range(int(S[NANC, X])):
+                    tp, ap = S[T0 + p, X], S[A0 + p, X]
+                    ok = True
+                    for y in range(c0, c1):
+                        Y = order[y]
+                        if Y == X:
+                            continue
+                        hit = False
+                        for q in range(int(S[NANC, Y])):
+                            if S[T0 + q, Y] <= tp and S[A0 + q, Y] >= ap:
+                                hit = True
+                                break
+                        if not hit:
+                            ok = False
+                            break
+                    if ok:
+                        ts[k], aa[k] = tp, ap
+                        k += 1
+            out[HI, m] = hi
+            _store_anchors(out, m, ts, aa, k, now, a_max, l_min)
+        m += 1
+        c0 = c1
+    return out[:, :m].copy()
+
+
+@njit(cache=True)
+def _emit_piece(out, m, S, i, lo, hi, cut, now, a_max, l_min):
+    if m == out.shape[1]:
+        out = _grow(out, m)
+    out[:, m] = S[:, i]
+    out[LO, m], out[HI, m] = lo, hi
+    if cut:
+        # the visible interval ending at `lo` holds no body point: every rear is beyond it
+        out[OPEN, m] = 0.0
+        n = int(S[NANC, i])
+        ts = np.empty(n + 1)
+        aa = np.empty(n + 1)
+        ts[:n] = S[T0:T0 + n, i]
+        aa[:n] = S[A0:A0 + n, i]
+        ts[n], aa[n] = now, lo
+        _store_anchors(out, m, ts, aa, n + 1, now, a_max, l_min)
+    return out, m + 1
+
+
+@njit(cache=True)
+def _subtract(S, now, vis_off, vis_lo, vis_hi, a_max, l_min):
+    n = S.shape[1]
+    out = np.empty((NCOL, n + vis_lo.shape[0] + 8))
+    m = 0
+    for i in range(n):
+        j = int(S[LANE, i])
+        lo, hi = S[LO, i], S[HI, i]
+        a0, a1 = vis_off[j], vis_off[j + 1]
+        k = a0 + np.searchsorted(vis_hi[a0:a1], lo)
+        plo, cut = lo, False
+        while k < a1 and vis_lo[k] <= hi:
+            if vis_lo[k] > plo:
+                out, m = _emit_piece(out, m, S, i, plo, vis_lo[k], cut, now, a_max, l_min)
+            plo = max(plo, vis_hi[k])
+            cut = True
+            k += 1
+        if not cut:
+            out, m = _emit_piece(out, m, S, i, lo, hi, False, now, a_max, l_min)
+        elif plo < hi:
+            out, m = _emit_piece(out, m, S, i, plo, hi, True, now, a_max, l_min)
+    return out[:, :m].copy()
+
+
+@njit(cache=True)
+def _tighten(S, now, a_max, l_min):
+    for i in range(S.shape[1]):
+        if S[OPEN, i] > 0.5:
+            continue
+        v = S[VHI, i]
+        for q in range(int(S[NANC, i])):
+            v = min(v, speed_bound1(S[HI, i] - S[A0 + q, i] - l_min, now - S[T0 + q, i], a_max))
+        S[VHI, i] = v
+
+
+@njit(cache=True)
+def _drop(S, length, src, sink, succ_off, succ, pred_off, pred, l_min):
+    """Remove pieces no vehicle body fits in: the longest chain of hidden pieces through them
+    (joined across lane joints, open to the outside at sources and sinks) is <= l_min.
+    Longest chains come from a saturating relaxation, so lane-graph cycles are fine."""
+    n, K = S.shape[1], length.shape[0]
+    first = -np.ones(K, np.int64)
+    last = -np.ones(K, np.int64)
+    L = np.empty(n)
+    ts = np.empty(n, np.bool_)
+    te = np.empty(n, np.bool_)
+    sat = 2.0 * l_min + 1.0
+    back = np.empty(n)
+    fwd = np.empty(n)
+    for i in range(n):
+        j = int(S[LANE, i])
+        if first[j] < 0:
+            first[j] = i
+        last[j] = i
+        L[i] = S[HI, i] - S[LO, i]
+        ts[i] = S[LO, i] <= EPS
+        te[i] = S[HI, i] >= length[j] - EPS
+        back[i] = sat if (ts[i] and src[j]) else min(L[i], sat)
+        fwd[i] = sat if (te[i] and sink[j]) else min(L[i], sat)
+    converged = False
+    for _ in range(4 * n + 8):
+        changed = False
+        for i in range(n):
+            j = int(S[LANE, i])
+            if ts[i] and back[i] < sat:
+                best = 0.0
+                for e in range(pred_off[j], pred_off[j + 1]):
+                    q = last[pred[e]]
+                    if q >= 0 and te[q]:
+                        best = max(best, back[q])
+                nb = min(L[i] + best, sat)
+                if nb > back[i]:
+                    back[i], changed = nb, True
+            if te[i] and fwd[i] < sat:
+                best = 0.0
+                for e in range(succ_off[j], succ_off[j + 1]):
+                    q = first[succ[e]]
+                    if q >= 0 and ts[q]:
+                        best = max(best, fwd[q])
+                nf = min(L[i] + best, sat)
+                if nf > fwd[i]:
+                    fwd[i], changed = nf, True
+        if not changed:
+            converged = True
+            break
+    keep = np.empty(n, np.bool_)
+    for i in range(n):
+        keep[i] = (not converged) or back[i] >= sat or fwd[i] >= sat or back[i] + fwd[i] - L[i] > l_min
+    return S[:, keep].copy()
+
+
+@njit(cache=True)
+def step_kernel(S, now, dt, observe, vis_off, vis_lo, vis_hi, length, cap, capd, src, sink,
+                succ_off, succ, pred_off, pred, stride, a_max, l_min):
+    """Propagate by ``dt`` (if > 0) to time ``now``, then (if ``observe``) subtract the
+    visible intervals, tighten speed bounds and drop pieces that cannot hold a vehicle."""
+    if dt > 0.0:
+        S = _propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max)
+        S = _merge(S, now, stride, a_max, l_min)
+    if observe:
+        S = _subtract(S, now, vis_off, vis_lo, vis_hi, a_max, l_min)
+    else:
+        S = S.copy()
+    _tighten(S, now, a_max, l_min)
+    return _drop(S, length, src, sink, succ_off, succ, pred_off, pred, l_min)
+
+
+@njit(cache=True)
+def intervals_from_mask(lane, s, mask, K):
+    """Runs of visible samples -> CSR closed intervals. Samples sorted by (lane, s)."""
+    n = lane.shape[0]
+    lo = np.empty(n)
+    hi = np.empty(n)
+    owner = np.empty(n, np.int64)
+    m = 0
+    i = 0
+    while i < n:
+        if not mask[i]:
+            i += 1
+            continue
+        j = i
+        while j + 1 < n and mask[j + 1] and lane[j + 1] == lane[i]:
+            j += 1
+        lo[m], hi[m], owner[m] = s[i], s[j], lane[i]
+        m += 1
+        i = j + 1
+    off = np.zeros(K + 1, np.int64)
+    for q in range(m):
+        off[owner[q] + 1] += 1
+    for k in range(K):
+        off[k + 1] += off[k]
+    return off, lo[:m].copy(), hi[:m].copy()
+
+
+@njit(cache=True)
+def pack_intervals(lanes, counts, iv, K):
+    """Closed intervals ``iv`` (M, 2), the first ``counts[0]`` of lane ``lanes[0]`` and so
+    on, in any order -> CSR, sorted and fused per lane. A non-finite or reversed interval
+    of lane ``j`` is reported as ``off[0] = -(j + 1)``."""
+    n = iv.shape[0]
+    owner = np.empty(n, np.int64)
+    p = 0
+    for q in range(lanes.shape[0]):
+        owner[p:p + counts[q]] = lanes[q]
+        p += counts[q]
+    big = 1.0
+    for i in range(n):
+        if not (np.isfinite(iv[i, 0]) and np.isfinite(iv[i, 1]) and iv[i, 0] <= iv[i, 1]):
+            bad = np.zeros(K + 1, np.int64)
+            bad[0] = -(owner[i] + 1)
+            return bad, np.zeros(0), np.zeros(0)
+        big = max(big, 2.0 * abs(iv[i, 0]) + 1.0)
+    order = np.argsort(owner * big + iv[:, 0], kind="mergesort")
+    olo = np.empty(n)
+    ohi = np.empty(n)
+    own = np.empty(n, np.int64)
+    m = 0
+    for i in order:
+        if m > 0 and own[m - 1] == owner[i] and iv[i, 0] <= ohi[m - 1]:
+            ohi[m - 1] = max(ohi[m - 1], iv[i, 1])
+        else:
+            olo[m], ohi[m], own[m] = iv[i, 0], iv[i, 1], owner[i]
+            m += 1
+    off = np.zeros(K + 1, np.int64)
+    for q in range(m):
+        off[own[q] + 1] += 1
+    for k in range(K):
+        off[k + 1] += off[k]
+    return off, olo[:m].copy(), ohi[:m].copy()

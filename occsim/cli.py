@@ -40,6 +40,77 @@ def _cmd_nets(args: argparse.Namespace) -> int:
     return 0
 
 
+def _runner_factory(args: argparse.Namespace):
+    from occsim.experiments.batch import make_runner
+
+    if args.workers is not None and args.workers < 1:
+        raise OccsimInputError(f"--workers must be >= 1, got {args.workers}")
+    return lambda: make_runner(args.workers, args.dask)
+
+
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from occsim.experiments.batch import RUNS_TABLE, run_batch
+    from occsim.experiments.grid import load_experiment
+
+    experiment = load_experiment(args.experiment)  # the whole grid is validated before any run
+    runner = _runner_factory(args)()
+    out = Path(args.out) if args.out else Path("results") / experiment.name
+    result = run_batch(experiment, out, runner, retry_errors=args.retry_errors, progress=not args.no_progress)
+    print(f"{experiment.name}: {len(result.table)} runs ({result.executed} run now, {result.skipped} already done), "
+          f"{result.errors} errors -> {out / RUNS_TABLE}")
+    if result.errors:
+        first = result.table.loc[result.table["status"] == "error", "error"].iloc[0]
+        print(f"first error: {first}")
+    return 1 if (args.strict and result.errors) else 0
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    import pandas as pd
+
+    from occsim.experiments.batch import RUNS_TABLE, TRACES
+    from occsim.experiments.report import SUMMARY_CSV, SUMMARY_MD, write_report
+
+    folder = Path(args.dir)
+    table = folder / RUNS_TABLE
+    if not table.exists():
+        raise OccsimInputError(f"no {RUNS_TABLE} in {folder} (run `occsim batch` first)")
+    runs = pd.read_parquet(table)
+    if not len(runs):
+        raise OccsimInputError(f"{table} has no runs")
+    _, md = write_report(runs, folder)
+    print(md, end="")
+    print(f"-> {folder / SUMMARY_MD}, {folder / SUMMARY_CSV}")
+    if args.figures:
+        from occsim.experiments.figures import sweep_figures, velocity_figures
+
+        paths = velocity_figures(runs, folder / TRACES, folder / "figures") + sweep_figures(runs, folder / "figures")
+        for path in paths:
+            print(f"figure {path}")
+    return 0
+
+
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from occsim.experiments.paper import DEFAULT_OUT, PAPER_TOML, SWEEP_TOML, run_paper
+
+    result = run_paper(_runner_factory(args), Path(args.out) if args.out else DEFAULT_OUT,
+                       Path(args.experiment) if args.experiment else PAPER_TOML,
+                       None if args.no_sweep else SWEEP_TOML,
+                       progress=not args.no_progress, animate=not args.no_animation)
+    main_batch = result.batches[0]
+    print(f"paper: {len(main_batch.table)} runs, {main_batch.errors} errors; "
+          f"{len(result.figures)} figures -> {result.out_dir / 'README.md'}")
+    for row in result.findings.itertuples(index=False):
+        print(f"  [{row.holds}] {row.scenario}: {row.claim} ({row.evidence})")
+    return 0
+
+
+def _add_runner_options(p: argparse.ArgumentParser) -> None:
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, help="local worker processes (default: 2, one SUMO each)")
+    where.add_argument("--dask", metavar="ADDRESS", help="Dask scheduler address, or 'local' for a local cluster")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="occsim", description="SUMO co-simulation harness for safe "
                                 "occlusion-aware driving (hybrid-game planner vs FRS baseline).")
@@ -57,6 +128,27 @@ def build_parser() -> argparse.ArgumentParser:
 
     n = sub.add_parser("nets", help="rebuild the built-in networks with netconvert")
     n.set_defaults(func=_cmd_nets)
+
+    b = sub.add_parser("batch", help="run an experiment grid; writes DIR/runs.parquet (resumable)")
+    b.add_argument("experiment", help="experiment TOML (see experiments/*.toml)")
+    _add_runner_options(b)
+    b.add_argument("--out", help="output folder (default results/<experiment name>)")
+    b.add_argument("--retry-errors", action="store_true", help="also re-run runs journalled as errors")
+    b.add_argument("--strict", action="store_true", help="exit 1 if any run ends as an error row")
+    b.set_defaults(func=_cmd_batch)
+
+    rp = sub.add_parser("report", help="grouped summary of DIR/runs.parquet as Markdown and CSV")
+    rp.add_argument("dir", help="a batch output folder")
+    rp.add_argument("--figures", action="store_true", help="also draw velocity and sweep figures")
+    rp.set_defaults(func=_cmd_report)
+
+    pp = sub.add_parser("paper", help="reproduce the paper's scenarios into results/paper/")
+    _add_runner_options(pp)
+    pp.add_argument("--out", help="output folder (default results/paper)")
+    pp.add_argument("--experiment", help="experiment TOML (default experiments/paper.toml)")
+    pp.add_argument("--no-sweep", action="store_true", help="skip the traffic density sweep")
+    pp.add_argument("--no-animation", action="store_true", help="skip the bird's-eye GIFs")
+    pp.set_defaults(func=_cmd_paper)
     return p
 
 

@@ -20,6 +20,7 @@ from occsim.sim.collision import gaps, overlaps, rectangle_corners
 from occsim.sim.harness import EgoCommand, Harness
 from occsim.sim.snapshot import Snapshot, VehicleKind
 from occsim.experiments.metrics import summarise
+from occsim.experiments.scene import SCENE_COLUMNS, scene_records
 
 TRACE_COLUMNS = ["t", "s", "l", "x", "y", "yaw", "v_lon", "v_lat", "a_lon", "a_lat", "mode", "plan_ms",
                  "visible_fraction", "hidden_len_m", "pursuer_visible", "gap_to_pursuer_m", "collided",
@@ -31,10 +32,13 @@ class EpisodeResult:
     """Attributes:
         summary: the flat summary object (summary.json).
         trace: one row per tick (trace.parquet).
+        scene: with ``record_scene``, one row per tick and other vehicle (columns
+            ``scene.SCENE_COLUMNS``: poses for bird's-eye animations); otherwise None.
     """
 
     summary: dict
     trace: pd.DataFrame
+    scene: pd.DataFrame | None = None
 
 
 def route_speed_limit(route: Route, net, s: float) -> float:
@@ -74,7 +78,7 @@ def _contacts(snap: Snapshot, ego_len: float, ego_w: float) -> tuple[np.ndarray,
 
 
 def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
-                fcd_file: Path | None = None) -> EpisodeResult:
+                fcd_file: Path | None = None, record_scene: bool = False) -> EpisodeResult:
     wall0 = time.perf_counter()
     net = cached_network(scenario.net_file)
     route = build_route(net, scenario.ego.route)
@@ -82,6 +86,7 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
     planner = make_planner(planner_kind, limits)
     state = EgoState(s=scenario.ego.start_s, l=0.0, v_lon=scenario.ego.start_speed_mps)
     rows = []
+    scene_rows: list[tuple] = []
     extra = ("--fcd-output", str(fcd_file)) if fcd_file else ()
     harness = Harness(scenario, net, route, seed=seed)
     harness.session.extra_args = extra
@@ -97,6 +102,8 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
             pursuer = np.array([k is VehicleKind.PURSUER for k in snap.others.kind], dtype=bool)
             gap = float(np.min(gaps(ego_c, rects[pursuer]))) if pursuer.any() else float("nan")
             sumo_partners.update(snap.sumo_collisions)
+            if record_scene:
+                scene_rows.extend(scene_records(snap))
             rows.append((snap.t, state.s, state.l, snap.ego.x, snap.ego.y, snap.ego.yaw, state.v_lon, state.v_lat,
                          a_lon, a_lat, mode, plan_ms, float("nan"), float("nan"), False, gap, bool(hit.any()),
                          ",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
@@ -121,4 +128,5 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
     summary["collision_with"] = hit_ids[0] if hit_ids else ""
     summary["sumo_collisions"] = len(sumo_partners)
     summary["wall_s"] = time.perf_counter() - wall0
-    return EpisodeResult(summary=summary, trace=trace)
+    scene = pd.DataFrame.from_records(scene_rows, columns=SCENE_COLUMNS) if record_scene else None
+    return EpisodeResult(summary=summary, trace=trace, scene=scene)

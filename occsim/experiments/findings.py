@@ -1,0 +1,85 @@
+"""The paper's qualitative findings (DESIGN §4) checked against a grouped summary.
+
+Each check compares planners on one scenario family (a built-in name with or without
+``_traffic``); a check whose planners have no successful runs is reported as pending, never
+as passed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import pandas as pd
+
+
+@dataclass(frozen=True)
+class Finding:
+    """Attributes:
+        scenario: scenario (as named in the grid).
+        claim: what the paper found, in words.
+        holds: True / False, or None while a planner it needs has no successful run.
+        evidence: the numbers it was decided on.
+    """
+
+    scenario: str
+    claim: str
+    holds: bool | None
+    evidence: str
+
+
+def _value(summary: pd.DataFrame, scenario: str, planner: str, column: str) -> float:
+    rows = summary[(summary["scenario"] == scenario) & (summary["planner"] == planner) & (summary["ok"] > 0)]
+    if not len(rows) or column not in rows:
+        return float("nan")
+    return float(rows[column].astype(float).mean())
+
+
+def _compare(summary, scenario, column, claim, unit) -> Finding:
+    h, b = (_value(summary, scenario, p, column) for p in ("hybrid", "baseline"))
+    if math.isnan(h) or math.isnan(b):
+        return Finding(scenario, claim, None, "needs ok runs of hybrid and baseline")
+    return Finding(scenario, claim, h > b, f"hybrid {h:.1f} {unit} vs baseline {b:.1f} {unit}")
+
+
+def check_findings(summary: pd.DataFrame) -> list[Finding]:
+    """Findings for every scenario of the summary that belongs to a paper scenario family."""
+    out: list[Finding] = []
+    for scenario in dict.fromkeys(summary["scenario"]):
+        family = scenario.removesuffix("_traffic")
+        if family.startswith("summit"):
+            out.append(_compare(summary, scenario, "speed_at_crest_mps",
+                                "hybrid keeps a higher speed over the crest than the baseline", "m/s"))
+        elif family.startswith("junction"):
+            out.append(_compare(summary, scenario, "progress_mean_m",
+                                "hybrid creeps for visibility and gets further than the baseline, which freezes", "m"))
+        elif family.startswith("overtake"):
+            out.append(_compare(summary, scenario, "progress_mean_m",
+                                "hybrid edges out and gets further than the baseline, which stays behind", "m"))
+        else:
+            continue
+        for planner in ("hybrid", "baseline"):
+            n = _value(summary, scenario, planner, "ok")
+            hits = _value(summary, scenario, planner, "collisions")
+            claim = f"{planner} never collides"
+            if math.isnan(n):
+                out.append(Finding(scenario, claim, None, f"no ok runs of {planner}"))
+            else:
+                out.append(Finding(scenario, claim, hits == 0, f"{int(hits)} collisions in {int(n)} runs"))
+    return out
+
+
+def naive_collision_finding(summary: pd.DataFrame) -> Finding:
+    """The naive planner (unseen space treated as empty) must collide somewhere."""
+    naive = summary[(summary["planner"] == "naive") & (summary["ok"] > 0)]
+    if not len(naive):
+        return Finding("all", "naive collides in adversarial runs", None, "no ok naive runs")
+    hits, n = int(naive["collisions"].sum()), int(naive["ok"].sum())
+    return Finding("all", "naive collides in adversarial runs", hits > 0, f"{hits} collisions in {n} runs")
+
+
+def findings_frame(summary: pd.DataFrame) -> pd.DataFrame:
+    items = check_findings(summary) + [naive_collision_finding(summary)]
+    return pd.DataFrame([{"scenario": f.scenario, "claim": f.claim,
+                          "holds": "pending" if f.holds is None else ("yes" if f.holds else "NO"),
+                          "evidence": f.evidence} for f in items])

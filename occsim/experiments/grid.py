@@ -1,0 +1,275 @@
+"""Experiment files: the grid of scenarios x planners x seeds x sweeps, validated up front.
+
+An experiment TOML (``experiments/*.toml``)::
+
+    name = "smoke"                      # default: the file's stem
+    description = "what it is for"
+    planners = ["naive", "hybrid"]      # default: all three
+    seeds = 2                           # a count (0, 1) or a list [3, 7]
+    traces = "first_seed"               # none | first_seed | all: keep DIR/traces/<run_id>.parquet
+    scenarios = ["summit", "my/own.toml"]   # built-in names or paths relative to this file
+    animate = ["summit"]                # scenarios of the grid to animate (``occsim paper``)
+
+    [set]                               # fixed overrides for every scenario
+    duration_s = 5.0
+
+    [sweep]                             # full grid over any scenario key
+    "traffic.density_scale" = [0.5, 1.0, 2.0]
+
+    [[scenario]]                        # an entry with its own settings
+    name = "junction_pass_traffic"
+    seeds = [0, 1, 2]                   # replaces the top-level seeds (also: planners, sweep)
+    set = { "pursuer.0.spawn_time_s" = 1.5 }   # merged over the top-level [set]
+
+Dotted keys may be quoted or not (``pursuer.0.spawn_time_s = 1`` nests in TOML; it is
+flattened back). Precedence: top-level ``set`` < entry ``set`` < sweep value.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import tomllib
+from dataclasses import dataclass
+from enum import Enum
+from pathlib import Path
+from typing import Any
+
+from occsim.errors import OccsimInputError
+from occsim.planning.base import PlannerKind
+from occsim.planning.registry import parse_kind
+from occsim.scenarios.loader import apply_override, build_scenario, resolve_raw
+from occsim.scenarios.model import Scenario
+
+_TOP_KEYS = {"name", "description", "planners", "seeds", "traces", "scenarios", "scenario", "set", "sweep",
+             "animate"}
+_ENTRY_KEYS = {"name", "planners", "seeds", "set", "sweep"}
+
+
+class TracePolicy(str, Enum):
+    """Which runs keep their per-tick trace (for figures)."""
+
+    NONE = "none"
+    FIRST_SEED = "first_seed"  # the first seed of every scenario x planner x sweep point
+    ALL = "all"
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One episode of the grid.
+
+    Attributes:
+        scenario: the scenario as named in the experiment (built-in name or path as written).
+        planner: planner kind.
+        seed: SUMO seed.
+        overrides: (key, value) scenario overrides, sorted by key.
+        scenario_path: what the worker loads: the built-in name or the absolute path.
+        keep_trace: whether the worker returns the trace.
+        scenario_name, variant: the loaded scenario's own name and variant label.
+    """
+
+    scenario: str
+    planner: PlannerKind
+    seed: int
+    overrides: tuple[tuple[str, Any], ...]
+    scenario_path: str
+    keep_trace: bool = False
+    scenario_name: str = ""
+    variant: str = ""
+
+    @property
+    def run_id(self) -> str:
+        """Stable 16-hex-digit hash of (scenario, planner, seed, sorted overrides)."""
+        key = json.dumps([self.scenario, self.planner.value, self.seed, [list(kv) for kv in self.overrides]],
+                         sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(key.encode()).hexdigest()[:16]
+
+    def overrides_text(self) -> str:
+        """``key=value; key=value`` with TOML-style literals (for tables and messages)."""
+        return "; ".join(f"{k}={json.dumps(v)}" for k, v in self.overrides)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A parsed, validated experiment.
+
+    Attributes:
+        name: experiment name.
+        description: free text.
+        runs: every run of the grid, in grid order, without duplicates.
+        sweep_keys: scenario keys that vary over the grid (sweep keys), sorted.
+        source: the TOML file.
+        animate: scenarios (as named in the grid) to draw as bird's-eye animations.
+    """
+
+    name: str
+    description: str
+    runs: tuple[RunSpec, ...]
+    sweep_keys: tuple[str, ...]
+    source: Path
+    animate: tuple[str, ...] = ()
+
+
+def flatten(table: dict, prefix: str = "") -> dict[str, Any]:
+    """``{"a": {"b": 1}}`` -> ``{"a.b": 1}``; non-table values are leaves."""
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        path = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, dict):
+            out.update(flatten(value, path))
+        else:
+            out[path] = value
+    return out
+
+
+def load_scenario_values(spec: str, overrides: tuple[tuple[str, Any], ...] | list, base: Path | None = None) -> Scenario:
+    """Like ``load_scenario`` but with typed override values (straight from TOML)."""
+    from occsim.scenarios.network_check import check_against_network
+
+    raw, source, name = resolve_raw(spec, base)
+    raw = copy.deepcopy(raw)
+    for key, value in overrides:
+        apply_override(raw, key, copy.deepcopy(value))
+    scenario = build_scenario(raw, source, name)
+    check_against_network(scenario)
+    return scenario
+
+
+def _seeds(value: Any, where: str) -> tuple[int, ...]:
+    if isinstance(value, int) and not isinstance(value, bool):
+        if value < 1:
+            raise OccsimInputError(f"{where}: seeds must be a count >= 1 or a list of seeds, got {value}")
+        return tuple(range(value))
+    if isinstance(value, list) and value and all(isinstance(s, int) and not isinstance(s, bool) and s >= 0
+                                                 for s in value):
+        return tuple(dict.fromkeys(value))
+    raise OccsimInputError(f"{where}: seeds must be a count >= 1 or a non-empty list of seeds >= 0, got {value!r}")
+
+
+def _planners(value: Any, where: str) -> tuple[PlannerKind, ...]:
+    if not isinstance(value, list) or not value or not all(isinstance(p, str) for p in value):
+        raise OccsimInputError(f"{where}: planners must be a non-empty list of names, got {value!r}")
+    return tuple(dict.fromkeys(parse_kind(p) for p in value))
+
+
+def _table(value: Any, where: str) -> dict[str, Any]:
+    if not isinstance(value, dict):
+        raise OccsimInputError(f"{where} must be a table of scenario keys")
+    return flatten(value)
+
+
+def _sweep(value: Any, where: str) -> dict[str, list]:
+    out = _table(value, where)
+    for key, values in out.items():
+        if not isinstance(values, list) or not values:
+            raise OccsimInputError(f"{where}: {key!r} must be a non-empty list of values, got {values!r}")
+    return out
+
+
+def _entries(raw: dict, where: str) -> list[dict]:
+    entries: list[dict] = []
+    names = raw.get("scenarios", [])
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise OccsimInputError(f"{where}: scenarios must be a list of scenario names or paths")
+    entries += [{"name": n} for n in names]
+    tables = raw.get("scenario", [])
+    if not isinstance(tables, list):
+        raise OccsimInputError(f"{where}: [[scenario]] must be an array of tables")
+    for i, entry in enumerate(tables):
+        if not isinstance(entry, dict):
+            raise OccsimInputError(f"{where}: scenario.{i} must be a table")
+        unknown = sorted(set(entry) - _ENTRY_KEYS)
+        if unknown:
+            raise OccsimInputError(f"{where}: unknown key 'scenario.{i}.{unknown[0]}' "
+                                   f"(allowed: {', '.join(sorted(_ENTRY_KEYS))})")
+        if not isinstance(entry.get("name"), str):
+            raise OccsimInputError(f"{where}: scenario.{i} needs a name (built-in name or path)")
+        entries.append(entry)
+    if not entries:
+        raise OccsimInputError(f"{where}: no scenarios (give scenarios = [...] or [[scenario]] tables)")
+    return entries
+
+
+def parse_experiment(raw: dict, source: Path) -> Experiment:
+    """Expand and validate the grid; every scenario x sweep point is loaded once so a bad key
+    fails here, before any run, with a one-line message."""
+    where = str(source)
+    unknown = sorted(set(raw) - _TOP_KEYS)
+    if unknown:
+        raise OccsimInputError(f"{where}: unknown key {unknown[0]!r} (allowed: {', '.join(sorted(_TOP_KEYS))})")
+    name = raw.get("name", source.stem)
+    description = raw.get("description", "")
+    if not isinstance(name, str) or not isinstance(description, str):
+        raise OccsimInputError(f"{where}: name and description must be strings")
+    try:
+        traces = TracePolicy(raw.get("traces", "none"))
+    except ValueError:
+        raise OccsimInputError(f"{where}: traces must be one of {', '.join(t.value for t in TracePolicy)}, "
+                               f"got {raw.get('traces')!r}") from None
+    planners = _planners(raw.get("planners", [k.value for k in PlannerKind]), where)
+    seeds = _seeds(raw.get("seeds", 1), where)
+    common = _table(raw.get("set", {}), f"{where}: [set]")
+    sweep = _sweep(raw.get("sweep", {}), f"{where}: [sweep]")
+    runs: dict[str, RunSpec] = {}
+    sweep_keys: set[str] = set()
+    for i, entry in enumerate(_entries(raw, where)):
+        spec = entry["name"]
+        ctx = f"{where}: scenario {spec!r}"
+        e_planners = _planners(entry["planners"], ctx) if "planners" in entry else planners
+        e_seeds = _seeds(entry["seeds"], ctx) if "seeds" in entry else seeds
+        e_sweep = _sweep(entry["sweep"], f"{ctx} sweep") if "sweep" in entry else sweep
+        fixed = {**common, **(_table(entry["set"], f"{ctx} set") if "set" in entry else {})}
+        sweep_keys.update(k for k, v in e_sweep.items() if len(v) > 1)
+        try:
+            path = _scenario_path(spec, source.parent)
+        except OccsimInputError as exc:
+            raise OccsimInputError(f"{where}: {exc}") from None
+        keys = sorted(e_sweep)
+        for point in itertools.product(*(e_sweep[k] for k in keys)):
+            values = {**fixed, **dict(zip(keys, point))}
+            overrides = tuple(sorted(values.items()))
+            try:
+                loaded = load_scenario_values(path, overrides)
+            except OccsimInputError as exc:
+                shown = "; ".join(f"{k}={json.dumps(v)}" for k, v in overrides)
+                raise OccsimInputError(f"{ctx}{' with ' + shown if shown else ''}: {exc}") from None
+            for planner in e_planners:
+                for k, seed in enumerate(e_seeds):
+                    keep = traces is TracePolicy.ALL or (traces is TracePolicy.FIRST_SEED and k == 0)
+                    run = RunSpec(spec, planner, int(seed), overrides, path, keep, loaded.name, loaded.variant)
+                    runs.setdefault(run.run_id, run)
+    animate = raw.get("animate", [])
+    named = {r.scenario for r in runs.values()}
+    if not isinstance(animate, list) or not all(isinstance(a, str) and a in named for a in animate):
+        raise OccsimInputError(f"{where}: animate must list scenarios of the grid ({', '.join(sorted(named))}), "
+                               f"got {animate!r}")
+    return Experiment(name=name, description=description, runs=tuple(runs.values()),
+                      sweep_keys=tuple(sorted(sweep_keys)), source=source, animate=tuple(animate))
+
+
+def _scenario_path(spec: str, base: Path) -> str:
+    from occsim.scenarios import catalogue
+
+    if spec in catalogue.builtin_names():
+        return spec
+    path = Path(spec)
+    path = path if path.is_absolute() else (base / path).resolve()
+    if not path.is_file():
+        raise OccsimInputError(f"unknown scenario {spec!r}: not a built-in ({', '.join(catalogue.builtin_names())}) "
+                               f"and no such file {path}")
+    return str(path)
+
+
+def load_experiment(path: str | Path) -> Experiment:
+    """Read and validate an experiment TOML; raises :class:`OccsimInputError` (one line)."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            raw = tomllib.load(fh)
+    except FileNotFoundError:
+        raise OccsimInputError(f"experiment file not found: {path}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise OccsimInputError(f"malformed TOML in {path}: {exc}") from None
+    return parse_experiment(raw, path)

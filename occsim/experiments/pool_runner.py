@@ -1,0 +1,91 @@
+"""Runs on local worker processes (spawn context; each worker runs one SUMO at a time)."""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Iterator
+
+from occsim.experiments.grid import RunSpec
+from occsim.experiments.worker import STATUS_ERROR, RunOutcome, execute, parameter_row, warm_up
+
+# A run whose worker dies this many times (a crash inside SUMO, say) becomes an error row.
+MAX_CRASHES_PER_RUN = 2
+
+
+class ProcessRunner:
+    """A pool of ``workers`` spawned processes.
+
+    At most ``workers`` runs are in flight, so a dying worker can only take down runs that were
+    actually executing; the pool is then rebuilt and those runs retried.
+    """
+
+    def __init__(self, workers: int):
+        if workers < 1:
+            raise ValueError("workers must be >= 1")
+        self.workers = workers
+        self._pool: ProcessPoolExecutor | None = None
+
+    def __enter__(self) -> "ProcessRunner":
+        self._pool = self._new_pool()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+    def _new_pool(self) -> ProcessPoolExecutor:
+        # spawn, not fork: a forked child would inherit the parent's libsumo state and threads
+        return ProcessPoolExecutor(max_workers=self.workers, mp_context=mp.get_context("spawn"))
+
+    def warm_up(self) -> None:
+        """Start every worker and import SUMO there, so later timings exclude start-up."""
+        futures = [self._pool.submit(warm_up) for _ in range(self.workers)]
+        for f in futures:
+            f.result()
+
+    def run(self, specs: list[RunSpec]) -> Iterator[RunOutcome]:
+        """Yield one outcome per spec, in completion order."""
+        pending = list(reversed(specs))
+        in_flight: dict[Future, RunSpec] = {}
+        crashes: dict[str, int] = {}
+        while pending or in_flight:
+            while pending and len(in_flight) < self.workers:
+                # a run that was in flight when a worker died runs alone, so a second death
+                # is surely its own and innocent neighbours are not blamed
+                if any(s.run_id in crashes for s in in_flight.values()):
+                    break
+                if pending[-1].run_id in crashes and in_flight:
+                    break
+                spec = pending.pop()
+                in_flight[self._pool.submit(execute, spec)] = spec
+            done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+            broken = False
+            for future in done:
+                spec = in_flight.pop(future)
+                try:
+                    yield future.result()
+                except BrokenProcessPool:
+                    broken = True
+                    crashes[spec.run_id] = crashes.get(spec.run_id, 0) + 1
+                    if crashes[spec.run_id] >= MAX_CRASHES_PER_RUN:
+                        row = parameter_row(spec)
+                        row.update(status=STATUS_ERROR, error="worker process died while running it "
+                                                              f"({crashes[spec.run_id]} times)")
+                        yield RunOutcome(row, None)
+                    else:
+                        pending.append(spec)
+            if broken:
+                # the other in-flight runs fail with the same exception: collect and retry them
+                for future, spec in list(in_flight.items()):
+                    try:
+                        outcome = future.result()
+                    except BrokenProcessPool:
+                        pending.append(spec)
+                    else:
+                        yield outcome
+                in_flight.clear()
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = self._new_pool()

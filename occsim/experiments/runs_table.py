@@ -1,0 +1,70 @@
+"""``runs.parquet``: one row per run, parameters first, then every summary field."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+ID_COLUMNS = ["run_id", "status", "error", "scenario", "scenario_name", "variant", "planner", "seed", "overrides"]
+# Fields that measure the machine rather than the episode: they differ between identical runs.
+TIMING_COLUMNS = ["wall_s", "plan_ms_median", "plan_ms_p95", "plan_ms_max"]
+
+
+def _cell(value):
+    # parquet wants one type per column: lists and tables become JSON text
+    if isinstance(value, (list, dict, tuple)):
+        return json.dumps(value)
+    return value
+
+
+def runs_frame(rows: list[dict]) -> pd.DataFrame:
+    """Rows (in grid order) -> the runs table with a stable column order."""
+    columns: list[str] = list(ID_COLUMNS)
+    params: list[str] = []
+    rest: list[str] = []
+    for row in rows:
+        for key in row:
+            if key in ID_COLUMNS:
+                continue
+            bucket = params if key.startswith("param.") else rest
+            if key not in bucket:
+                bucket.append(key)
+    columns += sorted(params) + rest
+    frame = pd.DataFrame.from_records([{k: _cell(v) for k, v in row.items()} for row in rows],
+                                      columns=columns)
+    for col in frame.columns:
+        if frame[col].dtype == object:
+            kinds = {type(v) for v in frame[col] if v is not None and not (isinstance(v, float) and v != v)}
+            numeric = kinds <= {int, float} and kinds
+            if len(kinds) > 1 and not numeric and kinds != {bool}:
+                frame[col] = [None if v is None else str(v) for v in frame[col]]
+    if len(frame):
+        frame["seed"] = frame["seed"].astype("int64")
+    return frame
+
+
+def write_runs_table(path: Path, frame: pd.DataFrame) -> None:
+    """Atomic: readers see the old table or the new one, never a partial file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        frame.to_parquet(tmp, index=False)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def comparable(frame: pd.DataFrame) -> pd.DataFrame:
+    """The table without machine-timing fields, sorted by run id (for equality checks)."""
+    drop = [c for c in TIMING_COLUMNS if c in frame.columns]
+    return frame.drop(columns=drop).sort_values("run_id").reset_index(drop=True)

@@ -1,0 +1,147 @@
+"""Angular and distance culling for the visibility kernel (numba, plain arrays).
+
+Every polygon (occluder or terrain primitive) is reduced, per sensor position, to the
+range of angular bins its bearings cover and its distance from the sensor; a sight line
+can only meet polygons listed in its own bin and nearer than its target. Bins are uniform
+in a pseudo-angle (monotone in the bearing, no trigonometry per point). Extents are padded
+by 1e-9 rad so that rounding can only add candidates, never drop one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+_PAD_RAD = 1e-9
+_FULL_SPAN = math.pi - 1e-6  # a polygon spanning more may surround the sensor: all bins
+
+
+@njit(cache=True)
+def pseudo_angle(dx: float, dy: float) -> float:
+    """A value in [0, 4] increasing with atan2(dy, dx) taken in [0, 2 pi); (dx, dy) != 0."""
+    if dy >= 0.0:
+        if dx >= 0.0:
+            return dy / (dx + dy)
+        return 1.0 - dx / (dy - dx)
+    if dx < 0.0:
+        return 2.0 - dy / (-dx - dy)
+    return 3.0 + dx / (dx - dy)
+
+
+@njit(cache=True)
+def angle_bin(pa: float, nbins: int) -> int:
+    b = int(pa * (nbins * 0.25))
+    return nbins - 1 if b >= nbins else b
+
+
+@njit(cache=True)
+def extent(ux, uy, a, b, nbins):
+    """Bins b0..b1 (wrapping past nbins-1) holding every bearing of polygon a..b-1 seen
+    from the sensor (vertex offsets ux, uy), and the distance from the sensor to the
+    polygon's boundary [m] (0 when the polygon may surround the sensor)."""
+    full = False
+    d2min = np.inf
+    phi = math.atan2(uy[a], ux[a])
+    lo = phi
+    hi = phi
+    for i in range(a, b):
+        j = i + 1 if i + 1 < b else a
+        if (ux[i] == 0.0 and uy[i] == 0.0) or (ux[j] == 0.0 and uy[j] == 0.0):
+            full = True
+        # an edge not through the sensor sweeps its bearings monotonically over less than
+        # pi, so the cumulative angles bound all bearings of the polygon
+        phi += math.atan2(ux[i] * uy[j] - uy[i] * ux[j], ux[i] * ux[j] + uy[i] * uy[j])
+        lo = min(lo, phi)
+        hi = max(hi, phi)
+        ex = ux[j] - ux[i]
+        ey = uy[j] - uy[i]
+        ee = ex * ex + ey * ey
+        t = 0.0 if ee == 0.0 else min(1.0, max(0.0, -(ux[i] * ex + uy[i] * ey) / ee))
+        px = ux[i] + t * ex
+        py = uy[i] + t * ey
+        d2min = min(d2min, px * px + py * py)
+    if full or hi - lo >= _FULL_SPAN:
+        return 0, nbins - 1, 0.0
+    lo -= _PAD_RAD
+    hi += _PAD_RAD
+    b0 = angle_bin(pseudo_angle(math.cos(lo), math.sin(lo)), nbins)
+    b1 = angle_bin(pseudo_angle(math.cos(hi), math.sin(hi)), nbins)
+    return b0, b1, math.sqrt(d2min)
+
+
+@njit(cache=True)
+def near_limit2(dmin: float) -> float:
+    """Squared distance below which a target cannot be behind or inside the polygon,
+    shrunk so that rounding in ``dmin`` cannot cull a real candidate."""
+    dl = max(dmin * (1.0 - 1e-9) - 1e-9, 0.0)
+    return dl * dl
+
+
+@njit(cache=True)
+def candidate_bins(b0, b1, nbins):
+    """Compressed rows: for each bin, the polygons whose extent covers it (b1 < 0: none)."""
+    count = np.zeros(nbins + 1, dtype=np.int64)
+    for k in range(b0.shape[0]):
+        if b1[k] < 0:
+            continue
+        if b1[k] >= b0[k]:
+            count[b0[k] + 1:b1[k] + 2] += 1
+        else:
+            count[b0[k] + 1:] += 1
+            count[1:b1[k] + 2] += 1
+    boff = np.cumsum(count)
+    fill = boff[:-1].copy()
+    cand = np.empty(boff[-1], dtype=np.int64)
+    for k in range(b0.shape[0]):
+        if b1[k] < 0:
+            continue
+        last = b1[k] if b1[k] >= b0[k] else b1[k] + nbins
+        for bb in range(b0[k], last + 1):
+            q = bb % nbins
+            cand[fill[q]] = k
+            fill[q] += 1
+    return boff, cand
+
+
+@njit(cache=True)
+def block_boxes(pts, block_size):
+    """(B, 4) xmin, ymin, xmax, ymax of each run of ``block_size`` consecutive points."""
+    n = pts.shape[0]
+    nbk = (n + block_size - 1) // block_size
+    out = np.empty((nbk, 4))
+    for k in range(nbk):
+        i0 = k * block_size
+        i1 = min(n, i0 + block_size)
+        out[k, 0] = pts[i0:i1, 0].min()
+        out[k, 1] = pts[i0:i1, 1].min()
+        out[k, 2] = pts[i0:i1, 0].max()
+        out[k, 3] = pts[i0:i1, 1].max()
+    return out
+
+
+@njit(cache=True)
+def front_chain(esign, a, b, chain, c0) -> int:
+    """Write the vertex indices of the run of edges facing the sensor (esign < 0) of a
+    strictly convex counter-clockwise polygon a..b-1 into chain[c0:], in polygon order
+    (bearings decreasing); return the end of what was written (c0 if the sensor is not
+    outside)."""
+    start = -1
+    for i in range(a, b):
+        prev = i - 1 if i > a else b - 1
+        if esign[i] < 0 and esign[prev] >= 0:
+            start = i
+            break
+    if start < 0:
+        return c0
+    chain[c0] = start
+    c = c0 + 1
+    e = start
+    for _ in range(b - a):
+        if esign[e] >= 0:
+            break
+        e = e + 1 if e + 1 < b else a
+        chain[c] = e
+        c += 1
+    return c

@@ -62,8 +62,9 @@ def _grow(out, m):
 def _store_anchors(S, i, ts, aa, n, now, a_max, l_min):
     """Write the Pareto-optimal anchors among ``ts[:n], aa[:n]`` into column ``i``: an anchor
     is redundant if another is at least as old and at least as far forward (it implies it).
-    Beyond MAXA, the loosest one now is dropped, but never the newest (it is the one that
-    becomes tightest later)."""
+    Beyond MAXA, the loosest one now is dropped, but never the newest (it becomes the
+    tightest later) nor the oldest (keeping it makes the tracked bound never looser than
+    the no-observation propagation's, whose anchors all date from its start)."""
     keep = np.ones(n, np.bool_)
     for m in range(n):
         for q in range(n):
@@ -80,7 +81,7 @@ def _store_anchors(S, i, ts, aa, n, now, a_max, l_min):
     hi = S[HI, i]
     while k > MAXA:
         worst, wb = -1, -1.0
-        for q in range(k - 1):  # sel[k-1] is the newest
+        for q in range(1, k - 1):  # sel[0] is the oldest, sel[k-1] the newest
             b = speed_bound1(hi - aa[sel[q]] - l_min, now - ts[sel[q]], a_max)
             if b > wb:
                 worst, wb = q, b
@@ -150,9 +151,10 @@ def _propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max):
 
 @njit(cache=True)
 def _merge(S, now, stride, a_max, l_min):
-    """Sort by (lane, lo) and fuse overlapping shadows of a lane. An anchor of one member
-    survives only if every other member has an anchor implying it (at least as old, at least
-    as far forward), so the fused anchors hold for all vehicles of the union."""
+    """Sort by (lane, lo) and fuse overlapping shadows of a lane. A member's anchors say
+    where its vehicles were at the anchor times (and, since nobody reverses, at any later
+    time); the union gets, at every anchor time of any member, the rearmost of the members'
+    positions then, and no anchor where some member knows nothing."""
     n = S.shape[1]
     order = np.argsort(S[LANE] * stride + S[LO], kind="mergesort")
     out = np.empty((NCOL, n))
@@ -174,23 +176,19 @@ def _merge(S, now, stride, a_max, l_min):
                 out[LO, m] = min(out[LO, m], S[LO, X])
                 out[VHI, m] = max(out[VHI, m], S[VHI, X])
                 out[OPEN, m] = max(out[OPEN, m], S[OPEN, X])
-                for p in range(int(S[NANC, X])):
-                    tp, ap = S[T0 + p, X], S[A0 + p, X]
-                    ok = True
+            for x in range(c0, c1):
+                for p in range(int(S[NANC, order[x]])):
+                    tau = S[T0 + p, order[x]]
+                    pos = np.inf
                     for y in range(c0, c1):
                         Y = order[y]
-                        if Y == X:
-                            continue
-                        hit = False
+                        best = -np.inf
                         for q in range(int(S[NANC, Y])):
-                            if S[T0 + q, Y] <= tp and S[A0 + q, Y] >= ap:
-                                hit = True
-                                break
-                        if not hit:
-                            ok = False
-                            break
-                    if ok:
-                        ts[k], aa[k] = tp, ap
+                            if S[T0 + q, Y] <= tau:
+                                best = max(best, S[A0 + q, Y])
+                        pos = min(pos, best)
+                    if pos > -np.inf:
+                        ts[k], aa[k] = tau, pos
                         k += 1
             out[HI, m] = hi
             _store_anchors(out, m, ts, aa, k, now, a_max, l_min)

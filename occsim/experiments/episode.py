@@ -21,6 +21,8 @@ from occsim.sim.harness import EgoCommand, Harness
 from occsim.sim.snapshot import Snapshot, VehicleKind
 from occsim.experiments.metrics import summarise
 from occsim.experiments.scene import SCENE_COLUMNS, scene_records
+from occsim.experiments.sensing import SensingContext, pursuer_mask, sense
+from occsim.game.hidden import HiddenSet
 
 TRACE_COLUMNS = ["t", "s", "l", "x", "y", "yaw", "v_lon", "v_lat", "a_lon", "a_lat", "mode", "plan_ms",
                  "visible_fraction", "hidden_len_m", "pursuer_visible", "gap_to_pursuer_m", "collided",
@@ -93,24 +95,29 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
     sumo_partners: set[str] = set()
     with harness as h:
         snap = h.snapshot()
+        sensing = SensingContext.build(scenario, net, route, h.static_polygons())
+        perceived = sense(sensing, snap)
+        hidden = HiddenSet.initial(sensing.graph, perceived.cleared, snap.t, scenario.odd)
         dt = h.dt
         a_lon = a_lat = 0.0
         mode = "open_loop"
         plan_ms = 0.0
         while True:
             ego_c, rects, hit = _contacts(snap, limits.length, limits.width)
-            pursuer = np.array([k is VehicleKind.PURSUER for k in snap.others.kind], dtype=bool)
+            pursuer = pursuer_mask(snap)
             gap = float(np.min(gaps(ego_c, rects[pursuer]))) if pursuer.any() else float("nan")
             sumo_partners.update(snap.sumo_collisions)
             if record_scene:
                 scene_rows.extend(scene_records(snap))
             rows.append((snap.t, state.s, state.l, snap.ego.x, snap.ego.y, snap.ego.yaw, state.v_lon, state.v_lat,
-                         a_lon, a_lat, mode, plan_ms, float("nan"), float("nan"), False, gap, bool(hit.any()),
+                         a_lon, a_lat, mode, plan_ms, perceived.visibility.visible_fraction, hidden.total_length(),
+                         bool((perceived.detected & pursuer).any()), gap, bool(hit.any()),
                          ",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
                          bool(snap.sumo_collisions)))
             if snap.t >= scenario.duration_s - 1e-9 or state.s >= scenario.ego.goal_s:
                 break
-            obs = Observation(t=snap.t, ego=state, speed_limit=route_speed_limit(route, net, state.s))
+            obs = Observation(t=snap.t, ego=state, speed_limit=route_speed_limit(route, net, state.s),
+                              visibility=perceived.visibility)
             t0 = time.perf_counter()
             decision = planner.tick(obs, dt)
             plan_ms = (time.perf_counter() - t0) * 1e3
@@ -118,6 +125,8 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
             if state.s >= route.length - limits.length:
                 break  # the route ends: nothing more to drive
             snap = h.step(ego_command(route, state), snap)
+            perceived = sense(sensing, snap)
+            hidden = hidden.step(dt, perceived.cleared)
     trace = pd.DataFrame.from_records(rows, columns=TRACE_COLUMNS)
     summary = {"scenario": scenario.name, "variant": scenario.variant, "planner": planner_kind.value,
                "seed": int(seed)}

@@ -23,6 +23,7 @@ from occsim.experiments.metrics import summarise
 from occsim.experiments.scene import SCENE_COLUMNS, scene_records
 from occsim.experiments.sensing import SensingContext, pursuer_mask, sense
 from occsim.game.hidden import HiddenSet
+from occsim.game.hidden_queries import contains_vehicle, draw_state
 
 TRACE_COLUMNS = ["t", "s", "l", "x", "y", "yaw", "v_lon", "v_lat", "a_lon", "a_lat", "mode", "plan_ms",
                  "visible_fraction", "hidden_len_m", "pursuer_visible", "gap_to_pursuer_m", "collided",
@@ -98,6 +99,8 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
         sensing = SensingContext.build(scenario, net, route, h.static_polygons())
         perceived = sense(sensing, snap)
         hidden = HiddenSet.initial(sensing.graph, perceived.cleared, snap.t, scenario.odd)
+        # a pursuer present from t = 0 is admissible wherever it is: nothing was known before
+        admissible: dict[int, bool] = {i: True for i in h.spawn_states}
         dt = h.dt
         a_lon = a_lat = 0.0
         mode = "open_loop"
@@ -124,9 +127,31 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
             state, a_lon, a_lat, mode = decision.next_state, decision.a_lon, decision.a_lat, decision.mode.value
             if state.s >= route.length - limits.length:
                 break  # the route ends: nothing more to drive
+            ahead = None
+            for i in h.due_pursuers(snap.t + dt, in_hidden_set=True):
+                ahead = ahead or hidden.propagate(dt)
+                p = scenario.pursuers[i]
+                lane = net.lane(p.lane)
+                drawn = draw_state(ahead.as_arrays(), sensing.graph.index(p.lane), p.length_m, p.pos_frac,
+                                   p.speed_frac if p.speed_frac is not None else 1.0,
+                                   scenario.odd.v_max(lane.speed_limit))
+                if drawn is None:
+                    h.skip_pursuer(i)
+                else:
+                    h.spawn_pursuer(i, *drawn)
+                    admissible[i] = True
+            fixed = h.due_pursuers(snap.t + dt, in_hidden_set=False)
             snap = h.step(ego_command(route, state), snap)
             perceived = sense(sensing, snap)
-            hidden = hidden.step(dt, perceived.cleared)
+            if fixed:
+                before = hidden.propagate(dt)
+                for i in fixed:
+                    p = scenario.pursuers[i]
+                    admissible[i] = (p.lane in sensing.graph.lane_ids and contains_vehicle(
+                        before.as_arrays(), sensing.graph.index(p.lane), p.pos_m, p.length_m, p.speed_mps))
+                hidden = before.observe(perceived.cleared)
+            else:
+                hidden = hidden.step(dt, perceived.cleared)
     trace = pd.DataFrame.from_records(rows, columns=TRACE_COLUMNS)
     summary = {"scenario": scenario.name, "variant": scenario.variant, "planner": planner_kind.value,
                "seed": int(seed)}
@@ -136,6 +161,8 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
     hit_ids = [c for c in trace["collision_with"] if c]
     summary["collision_with"] = hit_ids[0] if hit_ids else ""
     summary["sumo_collisions"] = len(sumo_partners)
+    summary["pursuers_spawned"] = len(admissible)
+    summary["pursuer_admissible"] = all(admissible.values()) if admissible else None
     summary["wall_s"] = time.perf_counter() - wall0
     scene = pd.DataFrame.from_records(scene_rows, columns=SCENE_COLUMNS) if record_scene else None
     return EpisodeResult(summary=summary, trace=trace, scene=scene)

@@ -27,7 +27,8 @@ _PLANNER = {"horizon_steps": int, "step_s": _NUM}
 _PARKED = {"lane": str, "pos_m": _NUM, "length_m": _NUM, "width_m": _NUM}
 _VEHICLE = {"route": list, "pos_m": _NUM, "speed_mps": _NUM, "length_m": _NUM, "width_m": _NUM}
 _PURSUER = {"route": list, "lane": str, "pos_m": _NUM, "speed_mps": _NUM, "spawn_time_s": _NUM,
-            "behaviour": str, "trigger_s": _NUM, "length_m": _NUM, "width_m": _NUM}
+            "behaviour": str, "trigger_s": _NUM, "length_m": _NUM, "width_m": _NUM,
+            "pos_frac": _NUM, "speed_frac": _NUM}
 _TRAFFIC = {"flow": list, "density_scale": _NUM}
 _FLOW = {"route": list, "rate_vph": _NUM, "speed_mps": _NUM}
 _REQUIRED_TOP = ("network", "ego")
@@ -87,12 +88,16 @@ def validate_raw(raw: dict) -> None:
             _check_items(raw[key], schema, key)
     _check_items(raw.get("traffic", {}).get("flow", []), _FLOW, "traffic.flow")
     for i, p in enumerate(raw.get("pursuer", [])):
-        for key in ("lane", "pos_m", "speed_mps", "route"):
+        needed = ("lane", "route") if "pos_frac" in p else ("lane", "pos_m", "speed_mps", "route")
+        for key in needed:
             if key not in p:
                 raise OccsimInputError(f"missing required key 'pursuer.{i}.{key}'")
         if "behaviour" in p and p["behaviour"] not in {b.value for b in Behaviour}:
             raise OccsimInputError(f"pursuer.{i}.behaviour must be one of "
                                    f"{', '.join(b.value for b in Behaviour)}, got {p['behaviour']!r}")
+        for key in ("pos_frac", "speed_frac"):
+            if key in p and not 0.0 <= p[key] <= 1.0:
+                raise OccsimInputError(f"pursuer.{i}.{key} must be in [0, 1], got {p[key]!r}")
     for i, p in enumerate(raw.get("parked", [])):
         for key in ("lane", "pos_m"):
             if key not in p:
@@ -249,7 +254,7 @@ def build_scenario(raw: dict, source: Path, default_name: str) -> Scenario:
         odd=odd, planner=PlannerSpec(**planner_raw),
         parked=tuple(ParkedSpec(**p) for p in raw.get("parked", [])),
         vehicles=tuple(VehicleSpec(**{**v, "route": tuple(v["route"])}) for v in raw.get("vehicle", [])),
-        pursuers=tuple(PursuerSpec(**{**p, "route": tuple(p["route"]),
+        pursuers=tuple(PursuerSpec(**{"pos_m": 0.0, "speed_mps": 0.0, **p, "route": tuple(p["route"]),
                                       "behaviour": Behaviour(p.get("behaviour", "constant"))})
                        for p in raw.get("pursuer", [])),
         flows=tuple(FlowSpec(route=tuple(f["route"]), rate_vph=float(f["rate_vph"]) * density,

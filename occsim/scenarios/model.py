@@ -102,6 +102,11 @@ class PursuerSpec:
         behaviour: how it drives.
         trigger_s: time after spawn at which a two-phase behaviour switches [s].
         length_m: [m].  width_m: [m].
+        pos_frac: if set, the spawn position is drawn from the tracked hidden set instead of
+            ``pos_m``: this fraction [0, 1] of the way through the admissible front positions
+            on ``lane`` (bodies fully inside a shadow) at spawn time.
+        speed_frac: with ``pos_frac``, the spawn speed as a fraction [0, 1] of the shadow's
+            speed bound (instead of ``speed_mps``).
     """
 
     route: tuple[str, ...]
@@ -113,6 +118,12 @@ class PursuerSpec:
     trigger_s: float = 2.0
     length_m: float = 4.5
     width_m: float = 1.8
+    pos_frac: float | None = None
+    speed_frac: float | None = None
+
+    @property
+    def spawns_in_hidden_set(self) -> bool:
+        return self.pos_frac is not None
 
 
 @dataclass(frozen=True)

@@ -68,6 +68,8 @@ class Harness:
         self.dims: dict[str, tuple[float, float]] = {}
         self._pursuer_speed: dict[int, float] = {}
         self._spawned: set[int] = set()
+        self._skipped: set[int] = set()
+        self.spawn_states: dict[int, tuple[float, float]] = {}
         self._static_polygons: list[np.ndarray] | None = None
 
     # -- lifecycle --------------------------------------------------------------------------
@@ -152,23 +154,40 @@ class Harness:
         yaw = float(self.route.path.heading(e.start_s))
         self._command(EgoCommand(float(xy[0]), float(xy[1]), yaw, e.start_speed_mps))
 
-    def _spawn_due(self, t: float) -> None:
+    def due_pursuers(self, t: float, in_hidden_set: bool) -> list[int]:
+        """Indices of pursuers not yet spawned whose spawn time is <= ``t``, either those placed
+        by the scenario (``in_hidden_set`` False) or those whose spawn state the episode draws
+        from the hidden set (True)."""
+        return [i for i, p in enumerate(self.scenario.pursuers)
+                if i not in self._spawned and i not in self._skipped and p.spawn_time_s <= t + 1e-9
+                and p.spawns_in_hidden_set == in_hidden_set]
+
+    def spawn_pursuer(self, i: int, pos_m: float, speed_mps: float) -> None:
+        """Insert pursuer ``i`` with its front bumper at lane arc length ``pos_m``; it appears in
+        the snapshot after the next step (SUMO does not move a vehicle in its insertion step)."""
+        p = self.scenario.pursuers[i]
         ls = self.ls
-        for i, p in enumerate(self.scenario.pursuers):
-            if i in self._spawned or p.spawn_time_s > t + 1e-9:
-                continue
-            vid = f"pursuer{i}"
-            lane = self.net.lane(p.lane)
-            # added before the step that reaches spawn_time_s; insertion does not move it
-            pos = self._sumo_pos(p.lane, p.pos_m)
-            ls.vehicle.add(vid, f"pursuer_route{i}", typeID=f"occsim_pursuer{i}",
-                           departPos=str(pos), departSpeed=str(p.speed_mps), departLane=str(lane.index))
-            ls.vehicle.setSpeedMode(vid, 32)
-            ls.vehicle.setLaneChangeMode(vid, 0)
-            ls.vehicle.setSpeed(vid, p.speed_mps)
-            self._pursuer_speed[i] = p.speed_mps
-            self._spawned.add(i)
-            self.kinds[vid] = VehicleKind.PURSUER
+        vid = f"pursuer{i}"
+        lane = self.net.lane(p.lane)
+        ls.vehicle.add(vid, f"pursuer_route{i}", typeID=f"occsim_pursuer{i}",
+                       departPos=str(self._sumo_pos(p.lane, pos_m)), departSpeed=str(speed_mps),
+                       departLane=str(lane.index))
+        ls.vehicle.setSpeedMode(vid, 32)
+        ls.vehicle.setLaneChangeMode(vid, 0)
+        ls.vehicle.setSpeed(vid, speed_mps)
+        self._pursuer_speed[i] = speed_mps
+        self._spawned.add(i)
+        self.spawn_states[i] = (float(pos_m), float(speed_mps))
+        self.kinds[vid] = VehicleKind.PURSUER
+
+    def skip_pursuer(self, i: int) -> None:
+        """Pursuer ``i`` will not be spawned (no admissible hidden state existed)."""
+        self._skipped.add(i)
+
+    def _spawn_due(self, t: float) -> None:
+        for i in self.due_pursuers(t, in_hidden_set=False):
+            p = self.scenario.pursuers[i]
+            self.spawn_pursuer(i, p.pos_m, p.speed_mps)
 
     # -- stepping ---------------------------------------------------------------------------
     def _command(self, cmd: EgoCommand) -> None:

@@ -280,10 +280,10 @@ class HiddenSet:
         """Summed length of all shadows [m] (``hidden_len_m`` in the trace)."""
         return float(np.sum(self.state[_k.HI] - self.state[_k.LO]))
 
-    def occupancy_polygons(self, spacing: float = 1.0) -> list:
+    def occupancy_polygons(self) -> list:
         """Per shadow, a shapely polygon of the lane ribbon over ``[lo, hi]`` (for figures;
-        an empty polygon for a zero-length shadow). ``spacing`` [m] between ribbon vertices."""
-        from shapely.geometry import Polygon
+        an empty polygon for a zero-length shadow)."""
+        from shapely.geometry import LineString, Polygon
 
         out = []
         a = self.as_arrays()
@@ -292,12 +292,9 @@ class HiddenSet:
             if hi - lo < 1e-6:
                 out.append(Polygon())
                 continue
-            inner = ln.centre.s[(ln.centre.s > lo) & (ln.centre.s < hi)]
-            s = np.unique(np.concatenate([np.linspace(lo, hi, int(np.ceil((hi - lo) / spacing)) + 1), inner]))
-            half = 0.5 * ln.width
-            left = ln.centre.position(s, np.full_like(s, half))
-            right = ln.centre.position(s, np.full_like(s, -half))
-            out.append(Polygon(np.vstack([right, left[::-1]])))
+            c = ln.centre
+            s = np.concatenate([[lo], c.s[(c.s > lo) & (c.s < hi)], [hi]])
+            out.append(LineString(c.position(s)).buffer(0.5 * ln.width, cap_style="flat", join_style="mitre"))
         return out
 
 

@@ -216,6 +216,33 @@ def random_graph(rng) -> LaneGraph:
     return LaneGraph.from_lanes(net, keep)
 
 
+def spec_graph(spec: dict, keep=None, limit: float = 12.0) -> LaneGraph:
+    """A graph of straight lanes from ``{id: (length, successors, predecessors)}``; lanes
+    whose id starts with ":" are junction-internal. ``keep``: the lanes of interest (all)."""
+    lanes = {lid: straight_lane(lid, 50.0 * k, 0.0, length, limit, succ, pred, lid.startswith(":"))
+             for k, (lid, (length, succ, pred)) in enumerate(spec.items())}
+    net = RoadNetwork(lanes=lanes, junction_shapes={}, edge_lanes={lid: (lid,) for lid in lanes})
+    return LaneGraph.from_lanes(net, list(keep or lanes))
+
+
+def ring_graph() -> LaneGraph:
+    """A loop of three lanes (a roundabout-like cycle) fed by a source lane and left through
+    a sink lane: the relaxation over chains and the overflow search must cope with cycles."""
+    return spec_graph({"in": (40.0, ["r0"], []), "r0": (20.0, [":r1"], ["in", "r2"]),
+                       ":r1": (5.0, ["r2", "out"], ["r0"]), "r2": (30.0, ["r0"], [":r1"]),
+                       "out": (40.0, [], [":r1"])})
+
+
+def gap_world(gap: float = 25.0, n_ticks: int = 60, limit: float = 15.0):
+    """One 300 m lane seen everywhere but a ``gap`` [m] after 100 m (a parked truck's shadow),
+    every tick: (graph, history)."""
+    ln = straight_lane("A", 0.0, 0.0, 300.0, limit, [], [], False)
+    net = RoadNetwork(lanes={"A": ln}, junction_shapes={}, edge_lanes={"A": ("A",)})
+    g = LaneGraph.from_lanes(net, ["A"])
+    vis = VisibleIntervals.from_mapping(g, {"A": np.array([[0.0, 100.0], [100.0 + gap, 300.0]])})
+    return g, [vis] * n_ticks
+
+
 def random_history(rng, graph: LaneGraph, n_ticks: int, kind: str) -> list[VisibleIntervals]:
     """Per tick, visible intervals on every lane. ``chaos``: fresh random intervals each tick;
     ``drift``: intervals (some single points) that wander, grow, shrink and respawn, with
@@ -265,7 +292,8 @@ def random_history(rng, graph: LaneGraph, n_ticks: int, kind: str) -> list[Visib
 
 @pytest.fixture
 def random_world():
-    return SimpleNamespace(graph=random_graph, history=random_history)
+    return SimpleNamespace(graph=random_graph, ring=ring_graph, gap=gap_world, spec=spec_graph,
+                           history=random_history)
 
 
 # ----------------------------------------------------------------------------- the fleet

@@ -106,6 +106,38 @@ def candidate_bins(b0, b1, nbins):
 
 
 @njit(cache=True)
+def box_has_candidates(sx, sy, x0, y0, x1, y1, boff, nbins) -> bool:
+    """Whether any polygon's extent covers a bearing of the box [x0, x1] x [y0, y1] (true
+    when the sensor is in or next to the box)."""
+    if x0 - 1e-6 <= sx <= x1 + 1e-6 and y0 - 1e-6 <= sy <= y1 + 1e-6:
+        return boff[nbins] > 0
+    # a box seen from outside spans less than pi (2 pseudo-angle units): unwrap the
+    # corners' pseudo-angles around the first one
+    ref = pseudo_angle(x0 - sx, y0 - sy)
+    lo = 0.0
+    hi = 0.0
+    for cx, cy in ((x1, y0), (x1, y1), (x0, y1)):
+        d = pseudo_angle(cx - sx, cy - sy) - ref
+        if d > 2.0:
+            d -= 4.0
+        elif d < -2.0:
+            d += 4.0
+        lo = min(lo, d)
+        hi = max(hi, d)
+    a = ref + lo - 1e-9
+    b = ref + hi + 1e-9
+    if a < 0.0:
+        a += 4.0
+    if b >= 4.0:
+        b -= 4.0
+    b0 = angle_bin(a, nbins)
+    b1 = angle_bin(b, nbins)
+    if b0 <= b1:
+        return boff[b1 + 1] > boff[b0]
+    return boff[nbins] > boff[b0] or boff[b1 + 1] > 0
+
+
+@njit(cache=True)
 def block_boxes(pts, block_size):
     """(B, 4) xmin, ymin, xmax, ymax of each run of ``block_size`` consecutive points."""
     n = pts.shape[0]

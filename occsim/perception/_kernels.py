@@ -19,8 +19,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from occsim.perception._culling import (angle_bin, candidate_bins, extent, front_chain, near_limit2,
-                                        pseudo_angle)
+from occsim.perception._culling import (angle_bin, box_has_candidates, candidate_bins, extent, front_chain,
+                                        near_limit2, pseudo_angle)
 from occsim.perception._predicates import in_closed_polygon, orient, orient_filtered
 
 
@@ -126,7 +126,16 @@ def visibility(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh
     for blk in range(blocks.shape[0]):
         if not active[blk]:
             continue
-        for i in range(blk * block_size, min(n, (blk + 1) * block_size)):
+        i_end = min(n, (blk + 1) * block_size)
+        if not box_has_candidates(sx, sy, blocks[blk, 0], blocks[blk, 1], blocks[blk, 2], blocks[blk, 3],
+                                  boff, nbins):
+            # nothing can hide these points: only the range decides
+            for i in range(blk * block_size, i_end):
+                dqx = pts[i, 0] - sx
+                dqy = pts[i, 1] - sy
+                visible[i] = dqx * dqx + dqy * dqy <= r2 and not sensor_blocked
+            continue
+        for i in range(blk * block_size, i_end):
             qx, qy = pts[i, 0], pts[i, 1]
             dqx = qx - sx
             dqy = qy - sy

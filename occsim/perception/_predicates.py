@@ -91,26 +91,19 @@ def orient_filtered(acx: float, acy: float, bcx: float, bcy: float,
 
     Callers that reuse differences (the sensor is the same point for every sight line)
     pass them precomputed; they must be exactly ``fl(ax - cx)`` etc. for the bound to hold.
+    Where the two products have opposite signs the bound is below |det| anyway, so one
+    uniform test (few branches, the hot path) covers Shewchuk's cases.
     """
     detleft = acx * bcy
     detright = acy * bcx
     det = detleft - detright
-    if detleft > 0.0:
-        if detright <= 0.0:
-            return 1 if det > 0.0 else (-1 if det < 0.0 else 0)
-        detsum = detleft + detright
-    elif detleft < 0.0:
-        if detright >= 0.0:
-            return 1 if det > 0.0 else (-1 if det < 0.0 else 0)
-        detsum = -detleft - detright
-    else:
-        # detleft is exactly zero (no underflow at road scales), so det == -detright exactly
-        return 1 if det > 0.0 else (-1 if det < 0.0 else 0)
-    bound = _CCW_ERRBOUND * detsum
-    if det >= bound:
+    bound = _CCW_ERRBOUND * (abs(detleft) + abs(detright))
+    if det > bound:
         return 1
-    if -det >= bound:
+    if -det > bound:
         return -1
+    if bound == 0.0:
+        return 0  # both products exactly zero: some difference is exactly zero
     return orient_exact(ax, ay, bx, by, cx, cy)
 
 

@@ -67,7 +67,8 @@ class Occluders:
     Attributes:
         xy: (V, 2) vertices of all polygons [m].
         offsets: (P+1,) int64 start of each polygon in ``xy``.
-        is_vehicle: (P,) True for vehicle footprints (samples inside them count as occupied).
+        is_vehicle: (P,) True for observed vehicle footprints: samples inside them count as
+            occupied (an observed vehicle is there, so no hidden one can be).
         is_convex: (P,) True for strictly convex polygons (the kernel's fast path).
         bbox: (P, 4) xmin, ymin, xmax, ymax of each polygon [m].
     """
@@ -107,13 +108,17 @@ class Occluders:
         return Occluders.empty()._append(clean, vehicle=False)
 
     @staticmethod
-    def from_vehicles(x, y, yaw, length, width) -> "Occluders":
-        """Vehicle footprints only (see :func:`vehicle_corners` for the arguments)."""
-        return Occluders.empty().with_vehicles(x, y, yaw, length, width)
+    def from_vehicles(x, y, yaw, length, width, observed: bool = True) -> "Occluders":
+        """Vehicle footprints only (see :meth:`with_vehicles`)."""
+        return Occluders.empty().with_vehicles(x, y, yaw, length, width, observed)
 
-    def with_vehicles(self, x, y, yaw, length, width) -> "Occluders":
+    def with_vehicles(self, x, y, yaw, length, width, observed: bool = True) -> "Occluders":
         """These occluders plus the given vehicle footprints (centre-based boxes; see
-        :func:`vehicle_corners`). Cheap: one kernel call, static data is only copied."""
+        :func:`vehicle_corners`). Cheap: one kernel call, static data is only copied.
+
+        ``observed=False`` adds boxes that block the view but do not mark the samples under
+        them occupied (vehicles present in the simulation but not detected by the ego).
+        """
         from occsim.perception._kernels import append_boxes
 
         args = [np.ascontiguousarray(a, dtype=float).reshape(-1) for a in (x, y, yaw, length, width)]
@@ -125,8 +130,11 @@ class Occluders:
                 if len(a) != 1:
                     raise ValueError("vehicle arrays must have one length (or be scalars)")
                 args[i] = np.full(n, a[0])
-        return Occluders(*append_boxes(self.xy, self.offsets, self.is_vehicle, self.is_convex, self.bbox,
-                                       *args, _MIN_SIZE))
+        xy, off, veh, convex, bbox = append_boxes(self.xy, self.offsets, self.is_vehicle, self.is_convex,
+                                                  self.bbox, *args, _MIN_SIZE)
+        if not observed:
+            veh[len(self):] = False
+        return Occluders(xy, off, veh, convex, bbox)
 
     def with_corners(self, corners: np.ndarray) -> "Occluders":
         """These occluders plus vehicle boxes given as (N, 4, 2) counter-clockwise corners
@@ -146,7 +154,7 @@ class Occluders:
             xy=np.concatenate([self.xy, corners.reshape(-1, 2)]),
             offsets=np.concatenate([self.offsets, self.offsets[-1] + 4 * np.arange(1, n + 1)]),
             is_vehicle=np.concatenate([self.is_vehicle, np.ones(n, dtype=bool)]),
-            is_convex=np.concatenate([self.is_convex, np.ones(n, dtype=bool)]),
+            is_convex=np.concatenate([self.is_convex, [_strictly_convex(c) for c in corners]]).astype(bool),
             bbox=np.concatenate([self.bbox, np.hstack([mins, maxs])]),
         )
 
@@ -169,15 +177,6 @@ class Occluders:
 
     def polygons(self) -> list[np.ndarray]:
         return [self.polygon(k) for k in range(len(self))]
-
-    def vehicles_only(self) -> "Occluders":
-        """The vehicle footprints of this set (e.g. to predict them forward)."""
-        keep = [self.polygon(k) for k in range(len(self)) if self.is_vehicle[k]]
-        return Occluders.empty()._append(keep, vehicle=True)
-
-    def statics_only(self) -> "Occluders":
-        keep = [self.polygon(k) for k in range(len(self)) if not self.is_vehicle[k]]
-        return Occluders.empty()._append(keep, vehicle=False)
 
 
 _EMPTY: Occluders | None = None

@@ -17,6 +17,7 @@ from typing import Sequence
 
 import numpy as np
 
+from occsim.perception import _kernels
 from occsim.perception.occluders import Occluders
 from occsim.perception.terrain import Terrain
 from occsim.road.lanes import Lane, RoadNetwork
@@ -184,26 +185,17 @@ class LaneVisibility:
         return bool(np.any(self.visible[sl][i0:i1]))
 
 
-def _no_terrain() -> Terrain:
-    global _FLAT
-    if _FLAT is None:
-        _FLAT = Terrain.flat()
-    return _FLAT
-
-
-_FLAT: Terrain | None = None
+_FLAT = Terrain.flat()
 
 
 def _run(sensor: Sensor, occluders: Occluders, pts: np.ndarray, blocks: np.ndarray, terrain: Terrain | None,
          h_min: float, lane_of: np.ndarray, n_lanes: int, s: np.ndarray, nbins: int):
-    from occsim.perception import _kernels
-
-    ter = _no_terrain() if terrain is None else terrain
+    ter = _FLAT if terrain is None else terrain
     if not h_min > 0:
         raise ValueError(f"h_min must be positive, got {h_min}")
-    return _kernels.visibility(float(sensor.x), float(sensor.y), float(sensor.eye_z), float(sensor.range),
-                               float(h_min), pts, blocks, BLOCK_SIZE, occluders.xy, occluders.offsets,
-                               occluders.is_vehicle, occluders.is_convex, occluders.bbox,
+    return _kernels.visibility(float(sensor.x), float(sensor.y), float(sensor.z + sensor.height),
+                               float(sensor.range), float(h_min), pts, blocks, BLOCK_SIZE, occluders.xy,
+                               occluders.offsets, occluders.is_vehicle, occluders.is_convex, occluders.bbox,
                                ter.xy, ter.offsets, ter.plane, lane_of, n_lanes, s, int(nbins))
 
 

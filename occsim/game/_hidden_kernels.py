@@ -52,10 +52,59 @@ def max_disp1(v0, T, a_max, v_cap):
 
 
 @njit(cache=True)
+def _order(key, n):
+    """Stable ascending order of ``key[:n]`` by insertion (inputs are short and nearly
+    sorted, and this compiles far faster than numpy's sorts)."""
+    idx = np.empty(n, np.int64)
+    for i in range(n):
+        j = i
+        while j > 0 and key[idx[j - 1]] > key[i]:
+            idx[j] = idx[j - 1]
+            j -= 1
+        idx[j] = i
+    return idx
+
+
+@njit(cache=True)
+def _first_end_at_least(ends, a0, a1, x):
+    """First index in ``[a0, a1)`` with ``ends[index] >= x`` (ends sorted), else ``a1``."""
+    while a0 < a1:
+        mid = (a0 + a1) // 2
+        if ends[mid] < x:
+            a0 = mid + 1
+        else:
+            a1 = mid
+    return a0
+
+
+@njit(cache=True)
+def _head(S, m, size):
+    """The first ``m`` columns of ``S`` in a new array of ``size`` columns. (Explicit loops
+    here and below: they compile far faster than numpy's slicing machinery.)"""
+    out = np.empty((NCOL, size))
+    for q in range(m):
+        for c in range(NCOL):
+            out[c, q] = S[c, q]
+    return out
+
+
+@njit(cache=True)
+def _first(x, m):
+    out = np.empty(m)
+    for i in range(m):
+        out[i] = x[i]
+    return out
+
+
+@njit(cache=True)
 def _grow(out, m):
-    bigger = np.empty((NCOL, 2 * out.shape[1] + 8))
-    bigger[:, :m] = out[:, :m]
-    return bigger
+    return _head(out, m, 2 * out.shape[1] + 8)
+
+
+@njit(cache=True)
+def _put(dst, j, src, i):
+    for c in range(NCOL):
+        dst[c, j] = src[c, i]
 
 
 @njit(cache=True)
@@ -71,9 +120,9 @@ def _store_anchors(S, i, ts, aa, n, now, a_max, l_min):
             if q != m and keep[q] and ts[q] <= ts[m] and aa[q] >= aa[m]:
                 keep[m] = False
                 break
-    idx = np.argsort(ts[:n] * 1.0, kind="mergesort")
+    idx = _order(ts, n)
     sel = np.empty(n, np.int64)
-    k = 0
+    k = np.int64(0)
     for m in idx:
         if keep[m]:
             sel[k] = m
@@ -98,19 +147,21 @@ def _store_anchors(S, i, ts, aa, n, now, a_max, l_min):
 def _propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max):
     n0, K = S.shape[1], length.shape[0]
     out = np.empty((NCOL, 2 * (n0 + K) + 8))
-    m = 0
+    m = np.int64(0)
     st_lane = np.empty(4096, np.int64)
     st_off = np.empty(4096)
     row = np.zeros(NCOL)
     for r in range(n0 + K):
         if r < n0:
-            row[:] = S[:, r]
+            for c in range(NCOL):
+                row[c] = S[c, r]
         else:
             j = r - n0
             if not src[j]:
                 continue
             # the outside of the graph is a permanent shadow ending at the source's start
-            row[:] = 0.0
+            for c in range(NCOL):
+                row[c] = 0.0
             row[LANE], row[VHI], row[OPEN] = j, cap[j], 1.0
         lane = int(row[LANE])
         v0 = row[VHI]
@@ -118,13 +169,14 @@ def _propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max):
         v1 = v0 + a_max * dt
         if m == out.shape[1]:
             out = _grow(out, m)
-        out[:, m] = row
+        for c in range(NCOL):
+            out[c, m] = row[c]
         out[HI, m] = min(nh, length[lane])
         out[VHI, m] = min(v1, cap[lane])
         m += 1
         if nh <= length[lane]:
             continue
-        sp = 0
+        sp = np.int64(0)
         for e in range(succ_off[lane], succ_off[lane + 1]):
             st_lane[sp], st_off[sp] = succ[e], length[lane]
             sp += 1
@@ -134,7 +186,8 @@ def _propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max):
             reach = nh - off
             if m == out.shape[1]:
                 out = _grow(out, m)
-            out[:, m] = row
+            for c in range(NCOL):
+                out[c, m] = row[c]
             out[LANE, m], out[LO, m], out[HI, m] = j, 0.0, min(reach, length[j])
             out[VHI, m], out[OPEN, m] = min(v1, cap[j]), 0.0
             for q in range(int(row[NANC])):
@@ -146,7 +199,7 @@ def _propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max):
                 for e in range(succ_off[j], succ_off[j + 1]):
                     st_lane[sp], st_off[sp] = succ[e], off + length[j]
                     sp += 1
-    return out[:, :m].copy()
+    return _head(out, m, m)
 
 
 @njit(cache=True)
@@ -156,11 +209,14 @@ def _merge(S, now, stride, a_max, l_min):
     time); the union gets, at every anchor time of any member, the rearmost of the members'
     positions then, and no anchor where some member knows nothing."""
     n = S.shape[1]
-    order = np.argsort(S[LANE] * stride + S[LO], kind="mergesort")
+    key = np.empty(n)
+    for i in range(n):
+        key[i] = S[LANE, i] * stride + S[LO, i]
+    order = _order(key, n)
     out = np.empty((NCOL, n))
     ts = np.empty(MAXA * n + 1)
     aa = np.empty(MAXA * n + 1)
-    m, c0 = 0, 0
+    m, c0 = np.int64(0), np.int64(0)
     while c0 < n:
         first = order[c0]
         lane, hi = S[LANE, first], S[HI, first]
@@ -168,9 +224,9 @@ def _merge(S, now, stride, a_max, l_min):
         while c1 < n and S[LANE, order[c1]] == lane and S[LO, order[c1]] <= hi:
             hi = max(hi, S[HI, order[c1]])
             c1 += 1
-        out[:, m] = S[:, first]
+        _put(out, m, S, first)
         if c1 > c0 + 1:
-            k = 0
+            k = np.int64(0)
             for x in range(c0, c1):
                 X = order[x]
                 out[LO, m] = min(out[LO, m], S[LO, X])
@@ -194,14 +250,14 @@ def _merge(S, now, stride, a_max, l_min):
             _store_anchors(out, m, ts, aa, k, now, a_max, l_min)
         m += 1
         c0 = c1
-    return out[:, :m].copy()
+    return _head(out, m, m)
 
 
 @njit(cache=True)
 def _emit_piece(out, m, S, i, lo, hi, cut, now, a_max, l_min):
     if m == out.shape[1]:
         out = _grow(out, m)
-    out[:, m] = S[:, i]
+    _put(out, m, S, i)
     out[LO, m], out[HI, m] = lo, hi
     if cut:
         # the visible interval ending at `lo` holds no body point: every rear is beyond it
@@ -209,8 +265,8 @@ def _emit_piece(out, m, S, i, lo, hi, cut, now, a_max, l_min):
         n = int(S[NANC, i])
         ts = np.empty(n + 1)
         aa = np.empty(n + 1)
-        ts[:n] = S[T0:T0 + n, i]
-        aa[:n] = S[A0:A0 + n, i]
+        for q in range(n):
+            ts[q], aa[q] = S[T0 + q, i], S[A0 + q, i]
         ts[n], aa[n] = now, lo
         _store_anchors(out, m, ts, aa, n + 1, now, a_max, l_min)
     return out, m + 1
@@ -220,24 +276,24 @@ def _emit_piece(out, m, S, i, lo, hi, cut, now, a_max, l_min):
 def _subtract(S, now, vis_off, vis_lo, vis_hi, a_max, l_min):
     n = S.shape[1]
     out = np.empty((NCOL, n + vis_lo.shape[0] + 8))
-    m = 0
+    m = np.int64(0)
     for i in range(n):
         j = int(S[LANE, i])
         lo, hi = S[LO, i], S[HI, i]
         a0, a1 = vis_off[j], vis_off[j + 1]
-        k = a0 + np.searchsorted(vis_hi[a0:a1], lo)
-        plo, cut = lo, False
+        k = _first_end_at_least(vis_hi, a0, a1, lo)
+        plo, cut = lo, np.bool_(False)
         while k < a1 and vis_lo[k] <= hi:
             if vis_lo[k] > plo:
                 out, m = _emit_piece(out, m, S, i, plo, vis_lo[k], cut, now, a_max, l_min)
             plo = max(plo, vis_hi[k])
             cut = True
             k += 1
-        if not cut:
-            out, m = _emit_piece(out, m, S, i, lo, hi, False, now, a_max, l_min)
+        if not cut:  # (flags passed as variables: numba compiles one version per literal)
+            out, m = _emit_piece(out, m, S, i, lo, hi, cut, now, a_max, l_min)
         elif plo < hi:
-            out, m = _emit_piece(out, m, S, i, plo, hi, True, now, a_max, l_min)
-    return out[:, :m].copy()
+            out, m = _emit_piece(out, m, S, i, plo, hi, cut, now, a_max, l_min)
+    return _head(out, m, m)
 
 
 @njit(cache=True)
@@ -304,7 +360,13 @@ def _drop(S, length, src, sink, succ_off, succ, pred_off, pred, l_min):
     keep = np.empty(n, np.bool_)
     for i in range(n):
         keep[i] = (not converged) or back[i] >= sat or fwd[i] >= sat or back[i] + fwd[i] - L[i] > l_min
-    return S[:, keep].copy()
+    out = np.empty((NCOL, n))
+    m = np.int64(0)
+    for i in range(n):
+        if keep[i]:
+            _put(out, m, S, i)
+            m += 1
+    return _head(out, m, m)
 
 
 @njit(cache=True)
@@ -313,14 +375,13 @@ def step_kernel(S, now, dt, observe, vis_off, vis_lo, vis_hi, length, cap, capd,
     """Propagate by ``dt`` (if > 0) to time ``now``, then (if ``observe``) subtract the
     visible intervals, tighten speed bounds and drop pieces that cannot hold a vehicle."""
     if dt > 0.0:
-        S = _propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max)
-        S = _merge(S, now, stride, a_max, l_min)
-    if observe:
-        S = _subtract(S, now, vis_off, vis_lo, vis_hi, a_max, l_min)
+        W = _merge(_propagate(S, dt, length, cap, capd, src, succ_off, succ, a_max), now, stride, a_max, l_min)
     else:
-        S = S.copy()
-    _tighten(S, now, a_max, l_min)
-    return _drop(S, length, src, sink, succ_off, succ, pred_off, pred, l_min)
+        W = _head(S, S.shape[1], S.shape[1])  # the caller's array is read-only
+    if observe:
+        W = _subtract(W, now, vis_off, vis_lo, vis_hi, a_max, l_min)
+    _tighten(W, now, a_max, l_min)
+    return _drop(W, length, src, sink, succ_off, succ, pred_off, pred, l_min)
 
 
 @njit(cache=True)
@@ -330,7 +391,7 @@ def intervals_from_mask(lane, s, mask, K):
     lo = np.empty(n)
     hi = np.empty(n)
     owner = np.empty(n, np.int64)
-    m = 0
+    m = np.int64(0)
     i = 0
     while i < n:
         if not mask[i]:
@@ -347,7 +408,7 @@ def intervals_from_mask(lane, s, mask, K):
         off[owner[q] + 1] += 1
     for k in range(K):
         off[k + 1] += off[k]
-    return off, lo[:m].copy(), hi[:m].copy()
+    return off, _first(lo, m), _first(hi, m)
 
 
 @njit(cache=True)
@@ -359,8 +420,9 @@ def pack_intervals(lanes, counts, iv, K):
     owner = np.empty(n, np.int64)
     p = 0
     for q in range(lanes.shape[0]):
-        owner[p:p + counts[q]] = lanes[q]
-        p += counts[q]
+        for _ in range(counts[q]):
+            owner[p] = lanes[q]
+            p += 1
     big = 1.0
     for i in range(n):
         if not (np.isfinite(iv[i, 0]) and np.isfinite(iv[i, 1]) and iv[i, 0] <= iv[i, 1]):
@@ -368,11 +430,14 @@ def pack_intervals(lanes, counts, iv, K):
             bad[0] = -(owner[i] + 1)
             return bad, np.zeros(0), np.zeros(0)
         big = max(big, 2.0 * abs(iv[i, 0]) + 1.0)
-    order = np.argsort(owner * big + iv[:, 0], kind="mergesort")
+    key = np.empty(n)
+    for i in range(n):
+        key[i] = owner[i] * big + iv[i, 0]
+    order = _order(key, n)
     olo = np.empty(n)
     ohi = np.empty(n)
     own = np.empty(n, np.int64)
-    m = 0
+    m = np.int64(0)
     for i in order:
         if m > 0 and own[m - 1] == owner[i] and iv[i, 0] <= ohi[m - 1]:
             ohi[m - 1] = max(ohi[m - 1], iv[i, 1])
@@ -384,4 +449,4 @@ def pack_intervals(lanes, counts, iv, K):
         off[own[q] + 1] += 1
     for k in range(K):
         off[k + 1] += off[k]
-    return off, olo[:m].copy(), ohi[:m].copy()
+    return off, _first(olo, m), _first(ohi, m)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import re
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -119,12 +120,13 @@ def fov_sequence(samples: LaneSamples, poses: list[SensorPose], n_lanes: int,
 
 @dataclass(frozen=True, eq=False)
 class Scene:
-    """A lane graph with a synthetic FOV history. Attributes: name, graph, dt [s], visible."""
+    """A lane graph with a synthetic FOV history. Attributes: name, graph, dt [s], visible
+    (one VisibleIntervals per tick)."""
 
     name: str
     graph: LaneGraph
     dt: float
-    visible: list[VisibleIntervals]
+    visible: tuple[VisibleIntervals, ...]
 
 
 def _ego_poses(route, s0, speed_at, n, dt, lateral, range_m, polygons_at):
@@ -137,6 +139,7 @@ def _ego_poses(route, s0, speed_at, n, dt, lateral, range_m, polygons_at):
     return poses
 
 
+@lru_cache(maxsize=16)
 def builtin_scene(name: str, dt: float = 0.1, duration: float = 12.0) -> Scene:
     """``summit`` (ego at 25 m/s towards the crest), ``junction`` (ego slowing and creeping up
     to the T junction past two parked trucks and the corner buildings) or ``overtake`` (ego
@@ -170,7 +173,7 @@ def builtin_scene(name: str, dt: float = 0.1, duration: float = 12.0) -> Scene:
         raise ValueError(f"unknown scene {name!r}; expected summit, junction or overtake")
     graph = lanes_of_interest(net, route)
     samples = LaneSamples.of(graph)
-    return Scene(name, graph, dt, fov_sequence(samples, poses, len(graph)))
+    return Scene(name, graph, dt, tuple(fov_sequence(samples, poses, len(graph))))
 
 
 def _median_us(fn, args: list, repeat: int) -> float:

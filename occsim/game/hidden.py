@@ -184,13 +184,16 @@ class HiddenSet:
     Attributes:
         model: the lane graph and ODD it lives on.
         t: time of the set [s].
-        state: (NCOL, N) read-only kernel layout (see ``_hidden_kernels``), shadows sorted by
-            (lane, lo).
+        state: (NCOL, N) kernel layout (see ``_hidden_kernels``), shadows sorted by (lane,
+            lo); made read-only on construction, since copies share it.
     """
 
     model: HiddenModel
     t: float
     state: np.ndarray = field(repr=False)
+
+    def __post_init__(self):
+        self.state.setflags(write=False)  # shared by every copy: nobody may write into it
 
     @staticmethod
     def initial(graph: LaneGraph, visible: Visible, t: float, odd: ODD) -> "HiddenSet":
@@ -211,7 +214,6 @@ class HiddenSet:
         now = self.t + dt
         S = _k.step_kernel(self.state, now, float(dt), visible is not None, vis.off, vis.lo, vis.hi,
                            *self.model._arrays)
-        S.setflags(write=False)
         return HiddenSet(self.model, now, S)
 
     def _pack(self, visible: Visible) -> VisibleIntervals:

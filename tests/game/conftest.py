@@ -341,7 +341,7 @@ class Fleet:
         g, rng = self.model.graph, self.rng
         nbrs = g.successors if forward else g.predecessors
         open_end = self.model.sink if forward else g.is_source
-        off, flat = K_csr(nbrs)
+        off, flat = csr(nbrs)
         cnt = np.diff(off)
         cur, edge = start_lane.copy(), start_off.copy()
         active = (edge < need) if forward else (edge > need)
@@ -378,21 +378,23 @@ class Fleet:
     def advance(self, dt: float, substeps: int = 4):
         a_max, d_max, rng = self.odd.a_max, self.odd.d_max, self.rng
         h = dt / substeps
+        n = len(self.x)
+        throttle, scripted = self.mode == 1, self.mode >= 2
         for _ in range(substeps):
-            r = rng.random(len(self.x))
-            choice = np.array([a_max, -d_max, 0.0])[rng.integers(0, 3, len(self.x))]
-            mixed = np.where(rng.random(len(self.x)) < 0.5, choice, rng.uniform(-d_max, a_max, len(self.x)))
-            self.acc = np.where(r < 0.3, mixed, self.acc)
-            self.acc[self.mode == 1] = a_max
-            go = self.t >= self.t_go
-            self.acc[self.mode == 2] = np.where(go, a_max, -d_max)[self.mode == 2]
-            self.acc[self.mode == 3] = np.where(go, a_max, -d_max)[self.mode == 3]
-            a, v = self.acc, self.v
+            # a third of the vehicles switch: to full throttle, full brake, coasting or anything between
+            u, w = rng.random(n), rng.random(n)
+            new = np.where(w < 0.15, a_max, np.where(w < 0.3, -d_max, np.where(w < 0.4, 0.0,
+                                                                               -d_max + (w - 0.4) / 0.6 * (a_max + d_max))))
+            acc = np.where(u < 0.3, new, self.acc)
+            acc = np.where(throttle, a_max, acc)
+            acc = np.where(scripted, np.where(self.t >= self.t_go, a_max, -d_max), acc)
+            self.acc = acc
+            v = self.v
             with np.errstate(divide="ignore", invalid="ignore"):
-                tc = np.where(a > 0, (self.cap - v) / a, np.where(a < 0, v / -a, np.inf))
+                tc = np.where(acc > 0, (self.cap - v) / acc, np.where(acc < 0, v / -acc, np.inf))
             tc = np.clip(tc, 0.0, h)
-            v_end = np.where(tc < h, np.where(a > 0, self.cap, 0.0), v + a * h)
-            self.x = self.x + v * tc + 0.5 * a * tc * tc + v_end * (h - tc)
+            v_end = np.where(tc < h, np.where(acc > 0, self.cap, 0.0), v + acc * h)
+            self.x = self.x + v * tc + 0.5 * acc * tc * tc + v_end * (h - tc)
             self.v = np.clip(v_end, 0.0, self.cap)
             self.t += h
 
@@ -416,7 +418,7 @@ class Fleet:
         return r[keep], lane[keep], (lo - st)[keep], (hi - st)[keep], front[keep]
 
 
-def K_csr(lists):
+def csr(lists):
     off = np.zeros(len(lists) + 1, dtype=np.int64)
     off[1:] = np.cumsum([len(x) for x in lists])
     return off, np.array([j for x in lists for j in x], dtype=np.int64)

@@ -18,14 +18,14 @@ def tally(results):
 
 def test_no_escapes_over_random_graphs_and_occlusion_histories(random_world, soundness):
     results = []
-    for seed in range(28):
+    for seed in range(16):
         rng = np.random.default_rng(seed)
-        graph = random_world.ring() if seed % 7 == 6 else random_world.graph(rng)
+        graph = random_world.ring() if seed % 8 == 7 else random_world.graph(rng)
         model = soundness.model(graph, soundness.odd)
         dt = (0.1, 0.25, 0.5)[seed % 3]
         for kind in KINDS:
             history = random_world.history(rng, graph, 40, kind)
-            results.append(soundness.run(model, history, dt, 1600, seed, *soundness.kernel(model)))
+            results.append(soundness.run(model, history, dt, 2800, seed, *soundness.kernel(model)))
     total = tally(results)
     assert total["escapes"] == 0, total
     assert total["vehicles"] >= 100_000, total

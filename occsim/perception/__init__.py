@@ -1,0 +1,11 @@
+"""The occlusion layer: what the ego's sensor sees (DESIGN §1, "Field of view").
+
+Modules (import them directly; nothing is imported or compiled here):
+    occluders   vehicle footprints and static polygons packed for the kernel
+    terrain     the road surface as an occluder (blind summits)
+    visibility  Sensor, LaneSamples, lane_visibility -> LaneVisibility, visible_points
+    fov         the FOV polygon for figures; occluder prediction for the predicted FOV
+    reference   the shapely reference implementation the kernel must match
+    sumo_polys  static polygons from SUMO additional files
+    bench       benchmark functions for ``occsim bench``
+"""

@@ -18,7 +18,7 @@ _PAD_RAD = 1e-9
 _FULL_SPAN = math.pi - 1e-6  # a polygon spanning more may surround the sensor: all bins
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pseudo_angle(dx: float, dy: float) -> float:
     """A value in [0, 4] increasing with atan2(dy, dx) taken in [0, 2 pi); (dx, dy) != 0."""
     if dy >= 0.0:
@@ -30,13 +30,13 @@ def pseudo_angle(dx: float, dy: float) -> float:
     return 3.0 + dx / (dx - dy)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def angle_bin(pa: float, nbins: int) -> int:
     b = int(pa * (nbins * 0.25))
     return nbins - 1 if b >= nbins else b
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def extent(ux, uy, a, b, nbins):
     """Bins b0..b1 (wrapping past nbins-1) holding every bearing of polygon a..b-1 seen
     from the sensor (vertex offsets ux, uy), and the distance from the sensor to the
@@ -71,7 +71,7 @@ def extent(ux, uy, a, b, nbins):
     return b0, b1, math.sqrt(d2min)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def near_limit2(dmin: float) -> float:
     """Squared distance below which a target cannot be behind or inside the polygon,
     shrunk so that rounding in ``dmin`` cannot cull a real candidate."""
@@ -79,22 +79,24 @@ def near_limit2(dmin: float) -> float:
     return dl * dl
 
 
-@njit(cache=True)
-def candidate_bins(b0, b1, nbins):
-    """Compressed rows: for each bin, the polygons whose extent covers it (b1 < 0: none)."""
-    count = np.zeros(nbins + 1, dtype=np.int64)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
+def candidate_bins(b0, b1, dlim2, nbins):
+    """Compressed rows: for each bin, the polygons whose extent covers it (b1 < 0: none),
+    nearest first (a point hidden by a near polygon then skips the others cheaply)."""
+    boff = np.zeros(nbins + 1, dtype=np.int64)
     for k in range(b0.shape[0]):
         if b1[k] < 0:
             continue
-        if b1[k] >= b0[k]:
-            count[b0[k] + 1:b1[k] + 2] += 1
-        else:
-            count[b0[k] + 1:] += 1
-            count[1:b1[k] + 2] += 1
-    boff = np.cumsum(count)
-    fill = boff[:-1].copy()
-    cand = np.empty(boff[-1], dtype=np.int64)
-    for k in range(b0.shape[0]):
+        last = b1[k] if b1[k] >= b0[k] else b1[k] + nbins
+        for bb in range(b0[k], last + 1):
+            boff[bb % nbins + 1] += 1
+    for q in range(nbins):
+        boff[q + 1] += boff[q]
+    fill = np.empty(nbins, dtype=np.int64)
+    for q in range(nbins):
+        fill[q] = boff[q]
+    cand = np.empty(boff[nbins], dtype=np.int64)
+    for k in np.argsort(dlim2):
         if b1[k] < 0:
             continue
         last = b1[k] if b1[k] >= b0[k] else b1[k] + nbins
@@ -105,7 +107,7 @@ def candidate_bins(b0, b1, nbins):
     return boff, cand
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def box_has_candidates(sx, sy, x0, y0, x1, y1, boff, nbins) -> bool:
     """Whether any polygon's extent covers a bearing of the box [x0, x1] x [y0, y1] (true
     when the sensor is in or next to the box)."""
@@ -137,7 +139,7 @@ def box_has_candidates(sx, sy, x0, y0, x1, y1, boff, nbins) -> bool:
     return boff[nbins] > boff[b0] or boff[b1 + 1] > 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def block_boxes(pts, block_size):
     """(B, 4) xmin, ymin, xmax, ymax of each run of ``block_size`` consecutive points."""
     n = pts.shape[0]
@@ -153,7 +155,7 @@ def block_boxes(pts, block_size):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def front_chain(esign, a, b, chain, c0) -> int:
     """Write the vertex indices of the run of edges facing the sensor (esign < 0) of a
     strictly convex counter-clockwise polygon a..b-1 into chain[c0:], in polygon order

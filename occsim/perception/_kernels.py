@@ -24,15 +24,18 @@ from occsim.perception._culling import (angle_bin, box_has_candidates, candidate
 from occsim.perception._predicates import in_closed_polygon, orient, orient_filtered
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def _setup_occluders(sx, sy, r_cull, oxy, ooff, oconvex, nbins, b0, b1, dlim2):
     """Per-call data of the occluders; fills their rows of b0, b1, dlim2."""
     n_occ = ooff.shape[0] - 1
     esign = np.empty(oxy.shape[0], dtype=np.int64)
     chain = np.empty(oxy.shape[0] + n_occ, dtype=np.int64)
     coff = np.zeros(n_occ + 1, dtype=np.int64)
-    ux = oxy[:, 0] - sx
-    uy = oxy[:, 1] - sy
+    ux = np.empty(oxy.shape[0])
+    uy = np.empty(oxy.shape[0])
+    for i in range(oxy.shape[0]):
+        ux[i] = oxy[i, 0] - sx
+        uy[i] = oxy[i, 1] - sy
     sensor_blocked = False
     c = 0
     for k in range(n_occ):
@@ -52,7 +55,7 @@ def _setup_occluders(sx, sy, r_cull, oxy, ooff, oconvex, nbins, b0, b1, dlim2):
     return ux, uy, esign, chain, coff, sensor_blocked
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def _setup_terrain(sx, sy, eye_z, zmin, r_cull, txy, toff, tplane, nbins, b0, b1, dlim2, base):
     """Per-call data of the terrain primitives; fills rows base.. of b0, b1, dlim2.
 
@@ -60,8 +63,11 @@ def _setup_terrain(sx, sy, eye_z, zmin, r_cull, txy, toff, tplane, nbins, b0, b1
     cross(edge, s - start vertex), >= 0 when the sensor is on the primitive's side).
     """
     n_ter = toff.shape[0] - 1
-    tux = txy[:, 0] - sx
-    tuy = txy[:, 1] - sy
+    tux = np.empty(txy.shape[0])
+    tuy = np.empty(txy.shape[0])
+    for i in range(txy.shape[0]):
+        tux[i] = txy[i, 0] - sx
+        tuy[i] = txy[i, 1] - sy
     g0 = np.empty(txy.shape[0])
     m0 = np.zeros(n_ter)
     for k in range(n_ter):
@@ -79,7 +85,7 @@ def _setup_terrain(sx, sy, eye_z, zmin, r_cull, txy, toff, tplane, nbins, b0, b1
     return m0, g0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def visibility(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh, oconvex, obox,
                txy, toff, tplane, lane_of, n_lanes, s, nbins):
     """Visibility of sample points (definition in the module docstring).
@@ -114,12 +120,14 @@ def visibility(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh
             for i in range(blk * block_size, min(n, (blk + 1) * block_size)):
                 zmin = min(zmin, pts[i, 2] + h_min)
     b0 = np.zeros(n_occ + n_ter, dtype=np.int64)
-    b1 = np.full(n_occ + n_ter, -1, dtype=np.int64)
+    b1 = np.empty(n_occ + n_ter, dtype=np.int64)
+    for k in range(n_occ + n_ter):
+        b1[k] = -1  # no extent: culled
     dlim2 = np.zeros(n_occ + n_ter)
     ux, uy, esign, chain, coff, sensor_blocked = _setup_occluders(sx, sy, r_cull, oxy, ooff, oconvex, nbins,
                                                                   b0, b1, dlim2)
     m0, g0 = _setup_terrain(sx, sy, eye_z, zmin, r_cull, txy, toff, tplane, nbins, b0, b1, dlim2, n_occ)
-    boff, cand = candidate_bins(b0, b1, nbins)
+    boff, cand = candidate_bins(b0, b1, dlim2, nbins)
 
     visible = np.zeros(n, dtype=np.bool_)
     occupied = np.zeros(n, dtype=np.bool_)
@@ -244,7 +252,7 @@ def visibility(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh
     return visible, occupied, ivl, ioff
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def _runs(visible, s, lane_of, n_lanes, active, block_size):
     """Per lane, [s_i, s_j] of every maximal run of consecutive visible samples; inactive
     blocks hold no visible sample, so only active ones are scanned."""
@@ -273,10 +281,14 @@ def _runs(visible, s, lane_of, n_lanes, active, block_size):
         ioff[lane[k] + 1] += 1
     for k in range(n_lanes):
         ioff[k + 1] += ioff[k]
-    return buf[:m].copy(), ioff
+    out = np.empty((m, 2))
+    for k in range(m):
+        out[k, 0] = buf[k, 0]
+        out[k, 1] = buf[k, 1]
+    return out, ioff
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def append_boxes(xy, off, veh, convex, bbox, x, y, yaw, length, width, min_size):
     """Occluder arrays with N centre-based boxes appended (corners counter-clockwise from
     the rear right, as ``occluders.vehicle_corners`` computes them)."""
@@ -286,30 +298,34 @@ def append_boxes(xy, off, veh, convex, bbox, x, y, yaw, length, width, min_size)
             raise ValueError("vehicle length and width must be at least 1 mm")
     v0 = xy.shape[0]
     p0 = off.shape[0] - 1
+    # explicit loops rather than slice assignment: the same speed, a fraction of the compile time
     nxy = np.empty((v0 + 4 * n, 2))
-    nxy[:v0] = xy
+    for i in range(v0):
+        nxy[i, 0] = xy[i, 0]
+        nxy[i, 1] = xy[i, 1]
     noff = np.empty(p0 + n + 1, dtype=np.int64)
-    noff[:p0 + 1] = off
+    for i in range(p0 + 1):
+        noff[i] = off[i]
     nveh = np.ones(p0 + n, dtype=np.bool_)
-    nveh[:p0] = veh
     nconv = np.ones(p0 + n, dtype=np.bool_)
-    nconv[:p0] = convex
     nbox = np.empty((p0 + n, 4))
-    nbox[:p0] = bbox
-    along = (-1.0, 1.0, 1.0, -1.0)
-    across = (-1.0, -1.0, 1.0, 1.0)
+    for i in range(p0):
+        nveh[i] = veh[i]
+        nconv[i] = convex[i]
+        for j in range(4):
+            nbox[i, j] = bbox[i, j]
     for k in range(n):
         c, s = np.cos(yaw[k]), np.sin(yaw[k])
         hl, hw = 0.5 * length[k], 0.5 * width[k]
         base = v0 + 4 * k
         for m in range(4):
-            dx = along[m] * hl
-            dy = across[m] * hw
+            dx = hl if m == 1 or m == 2 else -hl
+            dy = hw if m >= 2 else -hw
             nxy[base + m, 0] = x[k] + c * dx - s * dy
             nxy[base + m, 1] = y[k] + s * dx + c * dy
         noff[p0 + k + 1] = base + 4
-        nbox[p0 + k, 0] = nxy[base:base + 4, 0].min()
-        nbox[p0 + k, 1] = nxy[base:base + 4, 1].min()
-        nbox[p0 + k, 2] = nxy[base:base + 4, 0].max()
-        nbox[p0 + k, 3] = nxy[base:base + 4, 1].max()
+        nbox[p0 + k, 0] = min(nxy[base, 0], nxy[base + 1, 0], nxy[base + 2, 0], nxy[base + 3, 0])
+        nbox[p0 + k, 1] = min(nxy[base, 1], nxy[base + 1, 1], nxy[base + 2, 1], nxy[base + 3, 1])
+        nbox[p0 + k, 2] = max(nxy[base, 0], nxy[base + 1, 0], nxy[base + 2, 0], nxy[base + 3, 0])
+        nbox[p0 + k, 3] = max(nxy[base, 1], nxy[base + 1, 1], nxy[base + 2, 1], nxy[base + 3, 1])
     return nxy, noff, nveh, nconv, nbox

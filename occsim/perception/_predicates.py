@@ -20,7 +20,7 @@ _CCW_ERRBOUND = (3.0 + 16.0 * _EPS) * _EPS
 _SPLITTER = 134217729.0  # 2**27 + 1, Dekker's splitter for 53-bit mantissas
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def _two_sum(a: float, b: float) -> tuple[float, float]:
     """x + y == a + b exactly, x = fl(a + b) (Knuth; no ordering precondition)."""
     x = a + b
@@ -29,14 +29,14 @@ def _two_sum(a: float, b: float) -> tuple[float, float]:
     return x, (a - av) + (b - bv)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def _split(a: float) -> tuple[float, float]:
     c = _SPLITTER * a
     hi = c - (c - a)
     return hi, a - hi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def _two_product(a: float, b: float) -> tuple[float, float]:
     """x + y == a * b exactly, x = fl(a * b) (Dekker)."""
     x = a * b
@@ -48,7 +48,7 @@ def _two_product(a: float, b: float) -> tuple[float, float]:
     return x, alo * blo - err
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def _grow(e: np.ndarray, n: int, b: float) -> int:
     """Add ``b`` to the nonoverlapping expansion ``e[:n]`` (increasing magnitude), dropping
     zero components; returns the new length (Shewchuk's grow-expansion-zeroelim)."""
@@ -65,7 +65,7 @@ def _grow(e: np.ndarray, n: int, b: float) -> int:
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def orient_exact(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> int:
     """Exact sign of (a - c) x (b - c), slow path.
 
@@ -84,7 +84,7 @@ def orient_exact(ax: float, ay: float, bx: float, by: float, cx: float, cy: floa
     return 1 if e[n - 1] > 0.0 else -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def orient_filtered(acx: float, acy: float, bcx: float, bcy: float,
                     ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> int:
     """Sign of orient(a, b, c) given the rounded differences ``a - c`` and ``b - c``.
@@ -107,14 +107,14 @@ def orient_filtered(acx: float, acy: float, bcx: float, bcy: float,
     return orient_exact(ax, ay, bx, by, cx, cy)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def orient(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> int:
     """Exact sign of the orientation of triangle (a, b, c): +1 counter-clockwise, -1
     clockwise, 0 collinear."""
     return orient_filtered(ax - cx, ay - cy, bx - cx, by - cy, ax, ay, bx, by, cx, cy)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def in_closed_polygon(qx, qy, xy, a, b) -> bool:
     """Exact: q inside polygon a..b-1 or on its boundary (crossing number, half-open rule)."""
     inside = False

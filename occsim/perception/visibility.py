@@ -12,6 +12,7 @@ occluder (an observed vehicle is there, so no hidden one can be).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Sequence
 
@@ -55,6 +56,8 @@ class Sensor:
     def __post_init__(self) -> None:
         if not (self.height > 0 and self.range > 0):
             raise ValueError(f"sensor height and range must be positive, got {self.height}, {self.range}")
+        if not (math.isfinite(self.x) and math.isfinite(self.y) and math.isfinite(self.z)):
+            raise ValueError(f"sensor position must be finite, got ({self.x}, {self.y}, {self.z})")
 
     @property
     def eye_z(self) -> float:

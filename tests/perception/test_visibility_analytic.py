@@ -37,17 +37,22 @@ TRUCK = Occluders.from_vehicles([16.0], [0.0], [0.0], [12.0], [2.5])  # box [10,
 BOX = (10.0, -1.25, 22.0, 1.25)
 
 
-def test_truck_hides_exactly_its_wedge_from_behind():
+@pytest.mark.parametrize("offset", [0.0, 5.0e5])
+def test_truck_hides_exactly_its_wedge_from_behind(offset):
     """Sensor on the truck's axis: hidden iff x >= 10 and |y| <= x / 8 (the rays through the
-    rear corners), boundary rays included."""
+    rear corners), boundary rays included; also in UTM-sized coordinates."""
     pts = grid(-5, 60, -10, 10)
-    vis, occ = visible_points(Sensor(0.0, 0.0, 0.0, 1.6, 100.0), TRUCK, pts)
-    x, y = pts[:, 0], pts[:, 1]
+    x, y = pts[:, 0].copy(), pts[:, 1].copy()
+    pts[:, :2] += offset
+    truck = Occluders.from_vehicles([16.0 + offset], [offset], [0.0], [12.0], [2.5])
+    vis, occ = visible_points(Sensor(offset, offset, 0.0, 1.6, 100.0), truck, pts)
     hidden = (x >= 10) & (8 * np.abs(y) <= x)
     np.testing.assert_array_equal(vis, ~hidden)
     assert np.count_nonzero(hidden & (8 * np.abs(y) == x)) > 50  # points exactly on the rays
     in_box = (x >= 10) & (x <= 22) & (np.abs(y) <= 1.25)
     np.testing.assert_array_equal(occ, in_box)
+    if offset:
+        return
     # just off the ray through the corner (10, 1.25): visible; on it: hidden
     eps = 1e-9
     probe = np.array([[40.0, 5.0, 0.0], [40.0, 5.0 + eps, 0.0], [10.0, 1.25, 0.0], [10.0 - eps, 1.25, 0.0]])

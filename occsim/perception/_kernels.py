@@ -86,13 +86,13 @@ def _setup_terrain(sx, sy, eye_z, zmin, r_cull, txy, toff, tplane, nbins, b0, b1
 
 
 @njit(cache=True, error_model="numpy")
-def visibility(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh, oconvex, obox,
+def visibility(poses, height, r, h_min, pts, blocks, block_size, oxy, ooff, oveh, oconvex, obox,
                txy, toff, tplane, lane_of, n_lanes, s, nbins):
-    """Visibility of sample points (definition in the module docstring).
+    """Visibility of sample points from K sensor poses (definition in the module docstring).
 
     Args:
-        sx, sy, eye_z: sensor position and eye elevation [m]; r: range [m].
-        h_min: target height above the road [m].
+        poses: (K, 3) sensor x, y and road elevation z [m]; height: eye height above the
+            road [m]; r: range [m]; h_min: target height above the road [m].
         pts: (N, 3) points on the road [m]; blocks: ``block_boxes(pts, block_size)``.
         oxy, ooff, oveh, oconvex, obox: occluder vertices (counter-clockwise), offsets,
             vehicle flags, strict-convexity flags, boxes (``Occluders``).
@@ -102,15 +102,30 @@ def visibility(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh
         nbins: number of angular bins.
 
     Returns:
-        visible (N,), occupied (N,), the visible intervals (M, 2) [m] lane by lane and
-        their lane offsets (L+1,).
+        visible (K, N), occupied (K, N), the visible intervals (M, 2) [m] pose by pose and
+        lane by lane, and their offsets (K L + 1,): pose k, lane l owns rows
+        ioff[k L + l]:ioff[k L + l + 1].
     """
+    n = pts.shape[0]
+    visible = np.zeros((poses.shape[0], n), dtype=np.bool_)
+    occupied = np.zeros((poses.shape[0], n), dtype=np.bool_)
+    active = np.zeros((poses.shape[0], blocks.shape[0]), dtype=np.bool_)
+    for k in range(poses.shape[0]):
+        _one_pose(poses[k, 0], poses[k, 1], poses[k, 2] + height, r, h_min, pts, blocks, block_size,
+                  oxy, ooff, oveh, oconvex, obox, txy, toff, tplane, nbins, visible[k], occupied[k], active[k])
+    ivl, ioff = _runs(visible, s, lane_of, n_lanes, active, block_size)
+    return visible, occupied, ivl, ioff
+
+
+@njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
+def _one_pose(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh, oconvex, obox,
+              txy, toff, tplane, nbins, visible, occupied, active):
+    """One sensor pose: fills the rows ``visible``, ``occupied`` (N,) and ``active`` (B,)."""
     n = pts.shape[0]
     n_occ = ooff.shape[0] - 1
     n_ter = toff.shape[0] - 1
     r2 = r * r
     r_cull = r * (1.0 + 1e-9) + 1e-9
-    active = np.zeros(blocks.shape[0], dtype=np.bool_)
     zmin = eye_z
     for blk in range(blocks.shape[0]):
         ddx = max(blocks[blk, 0] - sx, 0.0, sx - blocks[blk, 2])
@@ -129,8 +144,6 @@ def visibility(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh
     m0, g0 = _setup_terrain(sx, sy, eye_z, zmin, r_cull, txy, toff, tplane, nbins, b0, b1, dlim2, n_occ)
     boff, cand = candidate_bins(b0, b1, dlim2, nbins)
 
-    visible = np.zeros(n, dtype=np.bool_)
-    occupied = np.zeros(n, dtype=np.bool_)
     for blk in range(blocks.shape[0]):
         if not active[blk]:
             continue
@@ -248,43 +261,41 @@ def visibility(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh
                     prev = cur
             visible[i] = vis
             occupied[i] = occ
-    ivl, ioff = _runs(visible, s, lane_of, n_lanes, active, block_size)
-    return visible, occupied, ivl, ioff
 
 
 @njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
 def _runs(visible, s, lane_of, n_lanes, active, block_size):
-    """Per lane, [s_i, s_j] of every maximal run of consecutive visible samples; inactive
-    blocks hold no visible sample, so only active ones are scanned."""
-    n = visible.shape[0]
-    m_max = 0
-    for blk in range(active.shape[0]):
-        if active[blk]:
-            m_max += block_size
-    buf = np.empty((m_max // 2 + 1, 2))
-    lane = np.empty(m_max // 2 + 1, dtype=np.int64)
+    """Per pose and lane, [s_i, s_j] of every maximal run of consecutive visible samples;
+    inactive blocks hold no visible sample, so only active ones are scanned."""
+    n_pose, n = visible.shape
+    m_max = n_pose
+    for k in range(n_pose):
+        for blk in range(active.shape[1]):
+            if active[k, blk]:
+                m_max += block_size  # one-sample lanes can start a run at every sample
+    buf = np.empty((m_max, 2))
+    ioff = np.zeros(n_pose * n_lanes + 1, dtype=np.int64)
     m = 0
-    for blk in range(active.shape[0]):
-        if not active[blk]:
-            continue
-        for i in range(blk * block_size, min(n, (blk + 1) * block_size)):
-            if not visible[i]:
+    for k in range(n_pose):
+        v = visible[k]
+        for blk in range(active.shape[1]):
+            if not active[k, blk]:
                 continue
-            if i == 0 or not visible[i - 1] or lane_of[i - 1] != lane_of[i]:
-                buf[m, 0] = s[i]
-                lane[m] = lane_of[i]
-            if i + 1 == n or not visible[i + 1] or lane_of[i + 1] != lane_of[i]:
-                buf[m, 1] = s[i]
-                m += 1
-    ioff = np.zeros(n_lanes + 1, dtype=np.int64)
-    for k in range(m):
-        ioff[lane[k] + 1] += 1
-    for k in range(n_lanes):
-        ioff[k + 1] += ioff[k]
+            for i in range(blk * block_size, min(n, (blk + 1) * block_size)):
+                if not v[i]:
+                    continue
+                if i == 0 or not v[i - 1] or lane_of[i - 1] != lane_of[i]:
+                    buf[m, 0] = s[i]
+                    ioff[k * n_lanes + lane_of[i] + 1] += 1
+                if i + 1 == n or not v[i + 1] or lane_of[i + 1] != lane_of[i]:
+                    buf[m, 1] = s[i]
+                    m += 1
+    for q in range(n_pose * n_lanes):
+        ioff[q + 1] += ioff[q]
     out = np.empty((m, 2))
-    for k in range(m):
-        out[k, 0] = buf[k, 0]
-        out[k, 1] = buf[k, 1]
+    for q in range(m):
+        out[q, 0] = buf[q, 0]
+        out[q, 1] = buf[q, 1]
     return out, ioff
 
 

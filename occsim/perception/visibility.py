@@ -188,18 +188,54 @@ class LaneVisibility:
         return bool(np.any(self.visible[sl][i0:i1]))
 
 
+@dataclass(frozen=True, eq=False)
+class VisibilityBatch:
+    """Visibility of the same lane samples from K sensor poses.
+
+    Attributes:
+        samples: the lane samples.
+        visible: (K, N) True where sample i is visible from pose k.
+        occupied: (K, N) True where it is in range of pose k and in an observed vehicle.
+        interval_s: (M, 2) visible intervals [m], pose by pose, lane by lane.
+        interval_offsets: (K L + 1,) int64: pose k, lane l owns rows
+            interval_offsets[k L + l]:interval_offsets[k L + l + 1].
+    """
+
+    samples: LaneSamples
+    visible: np.ndarray
+    occupied: np.ndarray
+    interval_s: np.ndarray
+    interval_offsets: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.visible.shape[0])
+
+    def __getitem__(self, k: int) -> LaneVisibility:
+        """Pose ``k``'s visibility (views, no copies)."""
+        n_l = len(self.samples.lane_ids)
+        off = self.interval_offsets[k * n_l:(k + 1) * n_l + 1]
+        return LaneVisibility(samples=self.samples, visible=self.visible[k], occupied=self.occupied[k],
+                              interval_s=self.interval_s[off[0]:off[-1]], interval_offsets=off - off[0])
+
+
 _FLAT = Terrain.flat()
 
 
-def _run(sensor: Sensor, occluders: Occluders, pts: np.ndarray, blocks: np.ndarray, terrain: Terrain | None,
-         h_min: float, lane_of: np.ndarray, n_lanes: int, s: np.ndarray, nbins: int):
+def _run(poses: np.ndarray, height: float, range_: float, occluders: Occluders, pts: np.ndarray,
+         blocks: np.ndarray, terrain: Terrain | None, h_min: float, lane_of: np.ndarray, n_lanes: int,
+         s: np.ndarray, nbins: int):
     ter = _FLAT if terrain is None else terrain
     if not h_min > 0:
         raise ValueError(f"h_min must be positive, got {h_min}")
-    return _kernels.visibility(float(sensor.x), float(sensor.y), float(sensor.z + sensor.height),
-                               float(sensor.range), float(h_min), pts, blocks, BLOCK_SIZE, occluders.xy,
-                               occluders.offsets, occluders.is_vehicle, occluders.is_convex, occluders.bbox,
-                               ter.xy, ter.offsets, ter.plane, lane_of, n_lanes, s, int(nbins))
+    return _kernels.visibility(poses, float(height), float(range_), float(h_min), pts, blocks, BLOCK_SIZE,
+                               occluders.xy, occluders.offsets, occluders.is_vehicle, occluders.is_convex,
+                               occluders.bbox, ter.xy, ter.offsets, ter.plane, lane_of, n_lanes, s, int(nbins))
+
+
+def _pose(sensor: Sensor) -> np.ndarray:
+    p = np.array([[sensor.x, sensor.y, sensor.z]], dtype=float)
+    p.setflags(write=False)
+    return p
 
 
 def lane_visibility(sensor: Sensor, occluders: Occluders, samples: LaneSamples, terrain: Terrain | None = None,
@@ -209,10 +245,26 @@ def lane_visibility(sensor: Sensor, occluders: Occluders, samples: LaneSamples, 
     ``terrain`` None (or flat) skips terrain occlusion; ``h_min`` [m] is the height above the
     road at which a vehicle must be seen; ``nbins`` only affects speed.
     """
-    visible, occupied, ivl, ioff = _run(sensor, occluders, samples.xyz, samples.blocks, terrain, h_min,
-                                        samples.lane_of, len(samples.lane_ids), samples.s, nbins)
-    return LaneVisibility(samples=samples, visible=visible, occupied=occupied, interval_s=ivl,
+    visible, occupied, ivl, ioff = _run(_pose(sensor), sensor.height, sensor.range, occluders, samples.xyz,
+                                        samples.blocks, terrain, h_min, samples.lane_of, len(samples.lane_ids),
+                                        samples.s, nbins)
+    return LaneVisibility(samples=samples, visible=visible[0], occupied=occupied[0], interval_s=ivl,
                           interval_offsets=ioff)
+
+
+def lane_visibility_batch(poses: np.ndarray, occluders: Occluders, samples: LaneSamples,
+                          terrain: Terrain | None = None, h_min: float = 1.0, height: float = 1.6,
+                          range: float = 100.0, nbins: int = DEFAULT_BINS) -> VisibilityBatch:
+    """``lane_visibility`` from many sensor poses at once (e.g. the children of a planner node,
+    which share the predicted occluders): poses are (K, 3) x, y and road elevation z [m]."""
+    p = np.ascontiguousarray(np.array(poses, dtype=float).reshape(-1, 3))
+    Sensor(0.0, 0.0, 0.0, height, range)  # validates height and range
+    if not np.all(np.isfinite(p)):
+        raise ValueError("sensor poses must be finite")
+    p.setflags(write=False)
+    vis, occ, ivl, ioff = _run(p, height, range, occluders, samples.xyz, samples.blocks, terrain, h_min,
+                               samples.lane_of, len(samples.lane_ids), samples.s, nbins)
+    return VisibilityBatch(samples=samples, visible=vis, occupied=occ, interval_s=ivl, interval_offsets=ioff)
 
 
 def visible_points(sensor: Sensor, occluders: Occluders, xyz: np.ndarray, terrain: Terrain | None = None,
@@ -225,5 +277,6 @@ def visible_points(sensor: Sensor, occluders: Occluders, xyz: np.ndarray, terrai
     blocks = _block_boxes(pts)
     for a in (lane_of, s, blocks):
         a.setflags(write=False)
-    visible, occupied, _, _ = _run(sensor, occluders, pts, blocks, terrain, h_min, lane_of, 1, s, nbins)
-    return visible, occupied
+    visible, occupied, _, _ = _run(_pose(sensor), sensor.height, sensor.range, occluders, pts, blocks, terrain,
+                                   h_min, lane_of, 1, s, nbins)
+    return visible[0], occupied[0]

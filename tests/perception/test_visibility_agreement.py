@@ -8,7 +8,7 @@ from shapely.geometry import LineString, Polygon
 
 from occsim.perception.occluders import Occluders
 from occsim.perception.reference import reference_lane_visibility, reference_runs, reference_visible_points
-from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility, visible_points
+from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility, lane_visibility_batch, visible_points
 
 
 def test_random_scenes_agree_exactly(random_scene):
@@ -89,3 +89,20 @@ def test_lane_intervals_match_reference_runs(overtake_net):
             np.testing.assert_array_equal(got.intervals(lane), ref.intervals(lane))
         runs = reference_runs(got.visible, samples.s, samples.offsets)
         assert sum(len(r) for r in runs) == len(got.interval_s)
+
+
+def test_batch_of_poses_equals_single_calls(junction_net):
+    """A planner's batch (children of one node share the predicted occluders) gives exactly
+    the single-pose answers, intervals included."""
+    samples = LaneSamples.from_network(junction_net, sorted(junction_net.lanes))
+    occ = Occluders.from_polygons([np.array([[-60.0, -60], [-10, -60], [-10, -9], [-60, -9]])]).with_vehicles(
+        [-26.0, -41.0, 30.0], [-4.25, -4.25, 1.75], [0.0, 0.0, np.pi], [12.0, 12.0, 4.5], [2.5, 2.5, 1.8])
+    rng = np.random.default_rng(9)
+    poses = np.column_stack([rng.uniform(-3, 6, 25), rng.uniform(-40, -5, 25), np.zeros(25)])
+    batch = lane_visibility_batch(poses, occ, samples, None, 1.0, 1.6, 100.0)
+    assert len(batch) == 25
+    for k, (x, y, z) in enumerate(poses):
+        single = lane_visibility(Sensor(x, y, z, 1.6, 100.0), occ, samples)
+        assert np.array_equal(batch.visible[k], single.visible) and np.array_equal(batch.occupied[k], single.occupied)
+        for lane in samples.lane_ids:
+            np.testing.assert_array_equal(batch[k].intervals(lane), single.intervals(lane))

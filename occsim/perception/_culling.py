@@ -108,11 +108,12 @@ def candidate_bins(b0, b1, dlim2, nbins):
 
 
 @njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
-def box_has_candidates(sx, sy, x0, y0, x1, y1, boff, nbins) -> bool:
-    """Whether any polygon's extent covers a bearing of the box [x0, x1] x [y0, y1] (true
-    when the sensor is in or next to the box)."""
+def box_bins(sx, sy, x0, y0, x1, y1, nbins):
+    """Bins b0..b1 (wrapping) covering every bearing of the box [x0, x1] x [y0, y1], or
+    (0, nbins - 1) when the sensor is in or next to the box. Scalars only: called per block
+    in the hot loop, where array arguments would cost reference counting."""
     if x0 - 1e-6 <= sx <= x1 + 1e-6 and y0 - 1e-6 <= sy <= y1 + 1e-6:
-        return boff[nbins] > 0
+        return 0, nbins - 1
     # a box seen from outside spans less than pi (2 pseudo-angle units): unwrap the
     # corners' pseudo-angles around the first one
     ref = pseudo_angle(x0 - sx, y0 - sy)
@@ -132,11 +133,7 @@ def box_has_candidates(sx, sy, x0, y0, x1, y1, boff, nbins) -> bool:
         a += 4.0
     if b >= 4.0:
         b -= 4.0
-    b0 = angle_bin(a, nbins)
-    b1 = angle_bin(b, nbins)
-    if b0 <= b1:
-        return boff[b1 + 1] > boff[b0]
-    return boff[nbins] > boff[b0] or boff[b1 + 1] > 0
+    return angle_bin(a, nbins), angle_bin(b, nbins)
 
 
 @njit(cache=True, error_model="numpy")

@@ -19,8 +19,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from occsim.perception._culling import (angle_bin, box_has_candidates, candidate_bins, extent, front_chain,
-                                        near_limit2, pseudo_angle)
+from occsim.perception._culling import (angle_bin, box_bins, candidate_bins, extent, front_chain, near_limit2,
+                                        pseudo_angle)
 from occsim.perception._predicates import in_closed_polygon, orient, orient_filtered
 
 
@@ -148,8 +148,12 @@ def _one_pose(sx, sy, eye_z, r, h_min, pts, blocks, block_size, oxy, ooff, oveh,
         if not active[blk]:
             continue
         i_end = min(n, (blk + 1) * block_size)
-        if not box_has_candidates(sx, sy, blocks[blk, 0], blocks[blk, 1], blocks[blk, 2], blocks[blk, 3],
-                                  boff, nbins):
+        q0, q1 = box_bins(sx, sy, blocks[blk, 0], blocks[blk, 1], blocks[blk, 2], blocks[blk, 3], nbins)
+        if q0 <= q1:
+            n_cand = boff[q1 + 1] - boff[q0]
+        else:
+            n_cand = boff[nbins] - boff[q0] + boff[q1 + 1]
+        if n_cand == 0:
             # nothing can hide these points: only the range decides
             for i in range(blk * block_size, i_end):
                 dqx = pts[i, 0] - sx

@@ -20,7 +20,7 @@ from occsim.perception.occluders import Occluders
 from occsim.perception.reference import reference_lane_visibility
 from occsim.perception.sumo_polys import read_polygons
 from occsim.perception.terrain import Terrain
-from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility
+from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility, lane_visibility_batch
 from occsim.road.sumo_net import load_network
 
 _NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
@@ -99,8 +99,9 @@ def _per_call_s(fn, min_time_s: float, min_calls: int) -> float:
 
 
 def bench_scene(scene: Scene, quick: bool = False) -> dict[str, float]:
-    """Kernel time per call, points per second, speed-up over the reference and the cost of
-    a whole per-tick FOV update (pack vehicles, visibility, visible fraction)."""
+    """Kernel time per call, points per second, speed-up over the reference, the cost of a
+    whole per-tick FOV update (pack vehicles, visibility, visible fraction) and the cost per
+    pose of a batch of 16 poses."""
     occ = scene.occluders()
     got = lane_visibility(scene.sensor, occ, scene.samples, scene.terrain, scene.h_min)
     ref = reference_lane_visibility(scene.sensor, occ, scene.samples, scene.terrain, scene.h_min)
@@ -118,6 +119,12 @@ def bench_scene(scene: Scene, quick: bool = False) -> dict[str, float]:
         return lane_visibility(scene.sensor, o, scene.samples, scene.terrain, scene.h_min).visible_fraction
 
     tick_s = _per_call_s(tick, 0.2 if quick else 1.0, 20)
+    # 16 poses around the ego sharing the occluders, as a planner node's children would
+    rng = np.random.default_rng(0)
+    sen = scene.sensor
+    poses = np.column_stack([sen.x + rng.uniform(-4, 4, 16), sen.y + rng.uniform(-1, 1, 16), np.full(16, sen.z)])
+    batch_s = _per_call_s(lambda: lane_visibility_batch(poses, occ, scene.samples, scene.terrain, scene.h_min,
+                                                        sen.height, sen.range), 0.2 if quick else 1.0, 5) / 16
     xy = scene.samples.xyz[:, :2]
     in_range = int(np.count_nonzero(np.hypot(xy[:, 0] - scene.sensor.x, xy[:, 1] - scene.sensor.y)
                                     <= scene.sensor.range))
@@ -131,6 +138,7 @@ def bench_scene(scene: Scene, quick: bool = False) -> dict[str, float]:
         f"visibility_reference_ms_per_call_{k}": ref_s * 1e3,
         f"visibility_speedup_vs_reference_{k}": ref_s / kernel_s,
         f"fov_update_us_{k}": tick_s * 1e6,
+        f"visibility_us_per_pose_batch16_{k}": batch_s * 1e6,
         f"visible_fraction_{k}": got.visible_fraction,
     }
 

@@ -233,9 +233,7 @@ def _run(poses: np.ndarray, height: float, range_: float, occluders: Occluders, 
 
 
 def _pose(sensor: Sensor) -> np.ndarray:
-    p = np.array([[sensor.x, sensor.y, sensor.z]], dtype=float)
-    p.setflags(write=False)
-    return p
+    return np.array([[sensor.x, sensor.y, sensor.z]], dtype=float)
 
 
 def lane_visibility(sensor: Sensor, occluders: Occluders, samples: LaneSamples, terrain: Terrain | None = None,
@@ -261,7 +259,6 @@ def lane_visibility_batch(poses: np.ndarray, occluders: Occluders, samples: Lane
     Sensor(0.0, 0.0, 0.0, height, range)  # validates height and range
     if not np.all(np.isfinite(p)):
         raise ValueError("sensor poses must be finite")
-    p.setflags(write=False)
     vis, occ, ivl, ioff = _run(p, height, range, occluders, samples.xyz, samples.blocks, terrain, h_min,
                                samples.lane_of, len(samples.lane_ids), samples.s, nbins)
     return VisibilityBatch(samples=samples, visible=vis, occupied=occ, interval_s=ivl, interval_offsets=ioff)

@@ -24,7 +24,7 @@ from occsim.perception.terrain import Terrain
 from occsim.road.lanes import Lane, RoadNetwork
 
 DEFAULT_BINS = 256
-BLOCK_SIZE = 32  # consecutive samples culled together when out of range
+BLOCK_SIZE = 32  # consecutive samples culled together (out of range, or nothing in their bearings)
 
 
 def _block_boxes(xyz: np.ndarray) -> np.ndarray:

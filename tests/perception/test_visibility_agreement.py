@@ -106,3 +106,14 @@ def test_batch_of_poses_equals_single_calls(junction_net):
         assert np.array_equal(batch.visible[k], single.visible) and np.array_equal(batch.occupied[k], single.occupied)
         for lane in samples.lane_ids:
             np.testing.assert_array_equal(batch[k].intervals(lane), single.intervals(lane))
+
+
+def test_answers_do_not_depend_on_the_binning(random_scene):
+    """Bins are only culling: one bin (every polygon a candidate everywhere) to many."""
+    rng = np.random.default_rng(13)
+    for _ in range(30):
+        sc = random_scene(rng, 150)
+        base = visible_points(sc.sensor, sc.occluders, sc.points, sc.terrain, 1.0)
+        for nbins in (1, 3, 64, 4096):
+            got = visible_points(sc.sensor, sc.occluders, sc.points, sc.terrain, 1.0, nbins=nbins)
+            assert np.array_equal(got[0], base[0]) and np.array_equal(got[1], base[1])

@@ -92,7 +92,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
 def _cmd_paper(args: argparse.Namespace) -> int:
     from occsim.experiments.paper import DEFAULT_OUT, PAPER_TOML, SWEEP_TOML, run_paper
 
-    result = run_paper(_runner_factory(args), Path(args.out) if args.out else DEFAULT_OUT,
+    result = run_paper(_runner_factory(args)(), Path(args.out) if args.out else DEFAULT_OUT,
                        Path(args.experiment) if args.experiment else PAPER_TOML,
                        None if args.no_sweep else SWEEP_TOML,
                        progress=not args.no_progress, animate=not args.no_animation)

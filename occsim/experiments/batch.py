@@ -5,6 +5,7 @@ Layout of the output folder::
     DIR/journal.jsonl      one fsync'd JSON line per finished run (the durable record)
     DIR/runs.parquet       one row per run of the grid, rewritten atomically as rows arrive
     DIR/traces/<id>.parquet  kept traces (``traces = ...`` in the experiment)
+    DIR/traces/<id>.scene.parquet  other vehicles' poses of the runs to animate
     DIR/experiment.toml    a copy of the experiment file
 
 Restarting the same command after a crash or a kill runs only the runs the journal lacks.
@@ -53,6 +54,10 @@ def trace_path(out_dir: Path, run_id: str) -> Path:
     return Path(out_dir) / TRACES / f"{run_id}.parquet"
 
 
+def scene_path(out_dir: Path, run_id: str) -> Path:
+    return Path(out_dir) / TRACES / f"{run_id}.scene.parquet"
+
+
 def _remove_stale_temporaries(out_dir: Path) -> None:
     # a kill during an atomic write leaves its temporary file behind; the target is intact
     for pattern in (f".{RUNS_TABLE}.*", f"{TRACES}/.*.parquet*"):
@@ -61,15 +66,16 @@ def _remove_stale_temporaries(out_dir: Path) -> None:
 
 
 def missing_runs(experiment: Experiment, done: dict[str, dict], out_dir: Path, retry_errors: bool) -> list[RunSpec]:
-    """Runs of the grid with no journalled row, an error row (if retrying), or a kept trace
-    that has gone missing."""
+    """Runs of the grid with no journalled row, an error row (if retrying), or a kept trace or
+    scene that has gone missing."""
     out = []
     for run in experiment.runs:
         row = done.get(run.run_id)
         ok = row is not None and row.get("status") == STATUS_OK
         if row is None or (retry_errors and not ok):
             out.append(run)
-        elif ok and run.keep_trace and not trace_path(out_dir, run.run_id).exists():
+        elif ok and ((run.keep_trace and not trace_path(out_dir, run.run_id).exists())
+                     or (run.keep_scene and not scene_path(out_dir, run.run_id).exists())):
             out.append(run)
     return out
 
@@ -104,8 +110,8 @@ def _progress(total: int, initial: int, name: str, enabled: bool):
 
 def run_batch(experiment: Experiment, out_dir: Path, runner, *, retry_errors: bool = False,
               progress: bool = True, table_interval_s: float = 1.0) -> BatchResult:
-    """Run the experiment's missing runs on ``runner`` (a ``ProcessRunner`` or ``DaskRunner``,
-    not yet entered; it is entered only if there is something to run)."""
+    """Run the experiment's missing runs on ``runner`` (a ``ProcessRunner`` or ``DaskRunner``;
+    it is entered only if there is something to run, and may already be open)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     _remove_stale_temporaries(out_dir)
@@ -129,6 +135,8 @@ def run_batch(experiment: Experiment, out_dir: Path, runner, *, retry_errors: bo
                     row = outcome.row
                     if outcome.trace is not None:
                         write_trace(trace_path(out_dir, row["run_id"]), outcome.trace)
+                    if outcome.scene is not None:
+                        write_trace(scene_path(out_dir, row["run_id"]), outcome.scene)
                     journal.append(row)
                     rows[row["run_id"]] = row
                     executed += 1

@@ -23,10 +23,14 @@ class DaskRunner:
         self.local_workers = local_workers
         self._cluster = None
         self._client = None
+        self._depth = 0
 
     def __enter__(self) -> "DaskRunner":
         from distributed import Client, LocalCluster
 
+        self._depth += 1
+        if self._depth > 1:
+            return self  # already connected: reuse the cluster
         try:
             if self.address == LOCAL:
                 self._cluster = LocalCluster(n_workers=self.local_workers, threads_per_worker=1, processes=True,
@@ -35,11 +39,15 @@ class DaskRunner:
             else:
                 self._client = Client(self.address, timeout="10s")
         except (OSError, TimeoutError) as exc:
+            self._depth = 1
             self.__exit__()
             raise OccsimInputError(f"cannot reach the Dask scheduler at {self.address}: {one_line(exc)}") from None
         return self
 
     def __exit__(self, *exc) -> None:
+        self._depth -= 1
+        if self._depth > 0:
+            return
         if self._client is not None:
             self._client.close()
             self._client = None

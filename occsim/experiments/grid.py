@@ -8,7 +8,7 @@ An experiment TOML (``experiments/*.toml``)::
     seeds = 2                           # a count (0, 1) or a list [3, 7]
     traces = "first_seed"               # none | first_seed | all: keep DIR/traces/<run_id>.parquet
     scenarios = ["summit", "my/own.toml"]   # built-in names or paths relative to this file
-    animate = ["summit"]                # scenarios of the grid to animate (``occsim paper``)
+    animate = ["summit"]                # keep the scene of these scenarios' first seed (GIFs)
 
     [set]                               # fixed overrides for every scenario
     duration_s = 5.0
@@ -32,7 +32,7 @@ import hashlib
 import itertools
 import json
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 from pathlib import Path
 from typing import Any
@@ -68,6 +68,7 @@ class RunSpec:
         scenario_path: what the worker loads: the built-in name or the absolute path.
         keep_trace: whether the worker returns the trace.
         scenario_name, variant: the loaded scenario's own name and variant label.
+        keep_scene: whether the worker also returns every other vehicle's poses (animations).
     """
 
     scenario: str
@@ -78,6 +79,7 @@ class RunSpec:
     keep_trace: bool = False
     scenario_name: str = ""
     variant: str = ""
+    keep_scene: bool = False
 
     @property
     def run_id(self) -> str:
@@ -245,6 +247,12 @@ def parse_experiment(raw: dict, source: Path) -> Experiment:
     if not isinstance(animate, list) or not all(isinstance(a, str) and a in named for a in animate):
         raise OccsimInputError(f"{where}: animate must list scenarios of the grid ({', '.join(sorted(named))}), "
                                f"got {animate!r}")
+    first_seed = {}
+    for run in runs.values():
+        first_seed.setdefault((run.scenario, run.planner, run.overrides), run.seed)
+    for key, run in runs.items():
+        if run.scenario in animate and run.seed == first_seed[(run.scenario, run.planner, run.overrides)]:
+            runs[key] = replace(run, keep_trace=True, keep_scene=True)
     return Experiment(name=name, description=description, runs=tuple(runs.values()),
                       sweep_keys=tuple(sorted(sweep_keys)), source=source, animate=tuple(animate))
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from occsim.experiments.batch import TRACES, BatchResult, run_batch
+from occsim.experiments.batch import TRACES, BatchResult, run_batch, scene_path, trace_path
 from occsim.experiments.figures import PLANNER_ORDER, sweep_figures, velocity_figures
 from occsim.experiments.findings import findings_frame
 from occsim.experiments.grid import Experiment, load_experiment
@@ -39,44 +39,43 @@ class PaperResult:
     figures: tuple[Path, ...]
 
 
-def animate_run(experiment: Experiment, runs: pd.DataFrame, scenario: str, planner: str, path: Path) -> Path:
-    """Re-run the lowest-seed run of (scenario, planner) in this process, recording the scene,
-    and draw it. Same seed and overrides, so it is the episode the table reports."""
+def animate_run(experiment: Experiment, out_dir: Path, run_id: str, path: Path) -> Path:
+    """Draw a run from its kept trace and scene (no simulation: the worker recorded them)."""
     from occsim.experiments.animation import animate, building_polygons
-    from occsim.experiments.episode import run_episode
     from occsim.experiments.grid import load_scenario_values
     from occsim.scenarios.network_check import cached_network
 
-    ok = runs[(runs["scenario"] == scenario) & (runs["planner"] == planner) & (runs["status"] == "ok")]
-    run_id = ok.sort_values("seed", kind="stable")["run_id"].iloc[0]
     spec = next(r for r in experiment.runs if r.run_id == run_id)
     sc = load_scenario_values(spec.scenario_path, spec.overrides)
-    result = run_episode(sc, spec.planner, seed=spec.seed, record_scene=True)
-    return animate(result.trace, result.scene, cached_network(sc.net_file), path,
-                   building_polygons(sc.additional_files), title=f"{scenario} / {planner}",
-                   ego_size=(sc.ego.length_m, sc.ego.width_m))
+    trace = pd.read_parquet(trace_path(out_dir, run_id))
+    scene = pd.read_parquet(scene_path(out_dir, run_id))
+    return animate(trace, scene, cached_network(sc.net_file), path, building_polygons(sc.additional_files),
+                   title=f"{spec.scenario} / {spec.planner.value}", ego_size=(sc.ego.length_m, sc.ego.width_m),
+                   sensor_range_m=sc.sensor.range_m)
 
 
 def animations(experiment: Experiment, runs: pd.DataFrame, out_dir: Path) -> list[Path]:
-    """One GIF per scenario in ``animate`` and per planner with successful runs (hybrid and
-    baseline when they exist, otherwise naive)."""
+    """One GIF per scenario in ``animate`` and per planner with a kept scene (hybrid and
+    baseline when they ran, otherwise naive)."""
     paths = []
+    ok = runs[runs["status"] == "ok"].set_index("run_id")
     for scenario in experiment.animate:
-        ok = set(runs.loc[(runs["scenario"] == scenario) & (runs["status"] == "ok"), "planner"])
-        chosen = [p for p in ("hybrid", "baseline") if p in ok] or [p for p in ("naive",) if p in ok]
+        kept = {r.planner.value: r.run_id for r in experiment.runs
+                if r.scenario == scenario and r.keep_scene and r.run_id in ok.index
+                and scene_path(out_dir, r.run_id).exists()}
+        chosen = [p for p in ("hybrid", "baseline") if p in kept] or [p for p in ("naive",) if p in kept]
         for planner in chosen:
-            paths.append(animate_run(experiment, runs, scenario, planner,
+            paths.append(animate_run(experiment, out_dir, kept[planner],
                                      out_dir / FIGURES / f"episode_{scenario}_{planner}.gif"))
     return paths
 
 
-def _unavailable(runs: pd.DataFrame) -> dict[str, str]:
-    """planner -> error message, for planners none of whose runs succeeded."""
-    out = {}
-    for planner, g in runs.groupby("planner", sort=False):
-        if not (g["status"] == "ok").any():
-            out[planner] = str(g["error"].iloc[0])
-    return out
+def failures(runs: pd.DataFrame) -> list[tuple[str, int, str]]:
+    """(planner, number of runs, message) for every distinct error, planners in paper order."""
+    err = runs[runs["status"] != "ok"]
+    counts = err.groupby(["planner", "error"], sort=False).size()
+    order = {p: k for k, p in enumerate(PLANNER_ORDER)}
+    return sorted(((p, int(n), msg) for (p, msg), n in counts.items()), key=lambda x: order.get(x[0], 9))
 
 
 def readme_text(experiment: Experiment, batch: BatchResult, summary: pd.DataFrame, findings: pd.DataFrame,
@@ -87,12 +86,10 @@ def readme_text(experiment: Experiment, batch: BatchResult, summary: pd.DataFram
              f"{len(runs)} runs: {int((runs['status'] == 'ok').sum())} ok, {batch.errors} errors. "
              "Regenerate with `occsim paper`; raw rows in `runs.parquet`, grouped numbers in "
              "`summary.csv`.", ""]
-    missing = _unavailable(runs)
-    if missing:
-        lines += ["**Planners without results:**", ""]
-        lines += [f"- `{p}`: {msg}" for p, msg in sorted(missing.items(),
-                                                          key=lambda kv: PLANNER_ORDER.index(kv[0])
-                                                          if kv[0] in PLANNER_ORDER else 9)]
+    failed = failures(runs)
+    if failed:
+        lines += ["**Runs without results:**", ""]
+        lines += [f"- `{p}` ({n} run{'s' if n > 1 else ''}): {msg}" for p, n, msg in failed]
         lines.append("")
     lines += ["## The paper's findings", "", to_markdown(findings), "",
               "## Summary per scenario x planner", "",
@@ -117,21 +114,22 @@ def readme_text(experiment: Experiment, batch: BatchResult, summary: pd.DataFram
     return "\n".join(lines)
 
 
-def run_paper(make_runner, out_dir: Path = DEFAULT_OUT, experiment_path: Path = PAPER_TOML,
+def run_paper(runner, out_dir: Path = DEFAULT_OUT, experiment_path: Path = PAPER_TOML,
               sweep_path: Path | None = SWEEP_TOML, *, progress: bool = True, animate: bool = True) -> PaperResult:
     """Runs the paper experiment (and the density sweep) and writes everything. Error rows
     from an earlier invocation are retried, so results appear as soon as a planner lands.
 
-    ``make_runner`` is a zero-argument callable returning a fresh, unentered runner."""
+    ``runner`` is a ``ProcessRunner`` or ``DaskRunner``, shared by both batches."""
     out_dir = Path(out_dir)
     experiment = load_experiment(experiment_path)
     sweep_exp = load_experiment(sweep_path) if sweep_path is not None else None
-    batch = run_batch(experiment, out_dir, make_runner(), retry_errors=True, progress=progress)
-    batches = [batch]
-    sweep = None
-    if sweep_exp is not None:
-        sweep = run_batch(sweep_exp, out_dir / "density_sweep", make_runner(), retry_errors=True, progress=progress)
-        batches.append(sweep)
+    with runner:  # one set of workers for both batches: kernels compile once per worker
+        batch = run_batch(experiment, out_dir, runner, retry_errors=True, progress=progress)
+        batches = [batch]
+        sweep = None
+        if sweep_exp is not None:
+            sweep = run_batch(sweep_exp, out_dir / "density_sweep", runner, retry_errors=True, progress=progress)
+            batches.append(sweep)
     summary, _ = write_report(batch.table, out_dir)
     findings = findings_frame(summary)
     atomic_write_bytes(out_dir / "findings.md", to_markdown(findings).encode())

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import multiprocessing as mp
+import os
+import threading
+import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Iterator
@@ -14,11 +17,26 @@ from occsim.experiments.worker import STATUS_ERROR, RunOutcome, execute, paramet
 MAX_CRASHES_PER_RUN = 2
 
 
+def exit_with_parent(parent_pid: int, poll_s: float = 0.2) -> None:
+    """Worker initializer: leave as soon as the batch process is gone.
+
+    A worker holds both ends of its task queue, so it never sees end-of-file when its parent
+    is killed (SIGKILL runs no clean-up); without this it would wait forever."""
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(poll_s)
+        os._exit(70)
+
+    threading.Thread(target=watch, name="occsim-parent-watch", daemon=True).start()
+
+
 class ProcessRunner:
     """A pool of ``workers`` spawned processes.
 
     At most ``workers`` runs are in flight, so a dying worker can only take down runs that were
-    actually executing; the pool is then rebuilt and those runs retried.
+    actually executing; the pool is then rebuilt and those runs retried. Entering it again
+    while open reuses the pool (workers keep their compiled kernels between batches).
     """
 
     def __init__(self, workers: int):
@@ -26,19 +44,24 @@ class ProcessRunner:
             raise ValueError("workers must be >= 1")
         self.workers = workers
         self._pool: ProcessPoolExecutor | None = None
+        self._depth = 0
 
     def __enter__(self) -> "ProcessRunner":
-        self._pool = self._new_pool()
+        if self._depth == 0:
+            self._pool = self._new_pool()
+        self._depth += 1
         return self
 
     def __exit__(self, *exc) -> None:
-        if self._pool is not None:
+        self._depth -= 1
+        if self._depth == 0 and self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
     def _new_pool(self) -> ProcessPoolExecutor:
         # spawn, not fork: a forked child would inherit the parent's libsumo state and threads
-        return ProcessPoolExecutor(max_workers=self.workers, mp_context=mp.get_context("spawn"))
+        return ProcessPoolExecutor(max_workers=self.workers, mp_context=mp.get_context("spawn"),
+                                   initializer=exit_with_parent, initargs=(os.getpid(),))
 
     def warm_up(self) -> None:
         """Start every worker and import SUMO there, so later timings exclude start-up."""

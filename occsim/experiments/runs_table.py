@@ -38,10 +38,12 @@ def runs_frame(rows: list[dict]) -> pd.DataFrame:
                                       columns=columns)
     for col in frame.columns:
         if frame[col].dtype == object:
-            kinds = {type(v) for v in frame[col] if v is not None and not (isinstance(v, float) and v != v)}
-            numeric = kinds <= {int, float} and kinds
-            if len(kinds) > 1 and not numeric and kinds != {bool}:
-                frame[col] = [None if v is None else str(v) for v in frame[col]]
+            # missing is None in object columns, as parquet gives it back
+            values = [None if isinstance(v, float) and v != v else v for v in frame[col]]
+            kinds = {type(v) for v in values if v is not None}
+            if len(kinds) > 1 and not kinds <= {int, float}:
+                values = [None if v is None else str(v) for v in values]
+            frame[col] = pd.Series(values, index=frame.index, dtype=object)
     if len(frame):
         frame["seed"] = frame["seed"].astype("int64")
     return frame

@@ -24,10 +24,12 @@ class RunOutcome:
     """Attributes:
         row: the run's parameters, status, error message and summary fields (one table row).
         trace: the per-tick trace when the run keeps it and succeeded, else None.
+        scene: other vehicles' per-tick poses when the run keeps them and succeeded, else None.
     """
 
     row: dict
     trace: pd.DataFrame | None
+    scene: pd.DataFrame | None = None
 
 
 def parameter_row(spec: RunSpec) -> dict:
@@ -54,7 +56,7 @@ def execute(spec: RunSpec) -> RunOutcome:
     try:
         with _SUMO_LOCK:
             scenario = load_scenario_values(spec.scenario_path, spec.overrides)
-            result = run_episode(scenario, spec.planner, seed=spec.seed)
+            result = run_episode(scenario, spec.planner, seed=spec.seed, record_scene=spec.keep_scene)
     except Exception as exc:  # the batch goes on; the message is kept in the table
         row.update(status=STATUS_ERROR, error=one_line(exc), wall_s=time.perf_counter() - t0)
         return RunOutcome(row, None)
@@ -62,7 +64,7 @@ def execute(spec: RunSpec) -> RunOutcome:
     summary = {k: v for k, v in result.summary.items() if k not in ("scenario", "variant", "planner", "seed")}
     row.update(summary)
     row["status"] = STATUS_OK
-    return RunOutcome(row, result.trace if spec.keep_trace else None)
+    return RunOutcome(row, result.trace if spec.keep_trace else None, result.scene if spec.keep_scene else None)
 
 
 def warm_up() -> int:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+from functools import lru_cache
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,12 +17,16 @@ from occsim.planning.registry import make_planner
 from occsim.road.route import Route, build_route
 from occsim.scenarios.model import Scenario
 from occsim.scenarios.network_check import cached_network
-from occsim.sim.collision import gaps, overlaps, rectangle_corners
+from occsim.road.footprint import gaps, overlaps, rectangle_corners
 from occsim.sim.harness import EgoCommand, Harness
 from occsim.sim.snapshot import Snapshot, VehicleKind
 from occsim.experiments.metrics import summarise
 from occsim.experiments.scene import SCENE_COLUMNS, scene_records
-from occsim.experiments.sensing import SensingContext, pursuer_mask, sense
+from occsim.experiments.sensing import ObservationTracker, SensingContext, pursuer_mask, sense
+from occsim.game.closed_loop import GameContext
+from occsim.game.lane_graph import lanes_of_interest
+from occsim.planning.context import PlanningContext
+from occsim.planning.world import WorldView
 from occsim.game.hidden import HiddenSet
 from occsim.game.hidden_queries import contains_vehicle, draw_state
 
@@ -80,13 +85,21 @@ def _contacts(snap: Snapshot, ego_len: float, ego_w: float) -> tuple[np.ndarray,
     return ego, rects, overlaps(ego, rects)
 
 
+@lru_cache(maxsize=4)
+def _game_context(net_file: Path, edges: tuple[str, ...], odd, limits) -> GameContext:
+    """The closed-loop game's tables depend only on these; a worker process running many
+    episodes of one scenario family builds them once."""
+    net = cached_network(net_file)
+    route = build_route(net, edges)
+    return GameContext.build(net, route, lanes_of_interest(net, route), odd=odd, limits=limits)
+
+
 def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                 fcd_file: Path | None = None, record_scene: bool = False) -> EpisodeResult:
     wall0 = time.perf_counter()
     net = cached_network(scenario.net_file)
     route = build_route(net, scenario.ego.route)
     limits = EgoLimits(length=scenario.ego.length_m, width=scenario.ego.width_m)
-    planner = make_planner(planner_kind, limits)
     state = EgoState(s=scenario.ego.start_s, l=0.0, v_lon=scenario.ego.start_speed_mps)
     rows = []
     scene_rows: list[tuple] = []
@@ -96,7 +109,16 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
     sumo_partners: set[str] = set()
     with harness as h:
         snap = h.snapshot()
-        sensing = SensingContext.build(scenario, net, route, h.static_polygons())
+        game = _game_context(scenario.net_file, tuple(scenario.ego.route), scenario.odd, limits)
+        sensing = SensingContext.build(scenario, net, route, h.static_polygons(), graph=game.graph)
+        planning = PlanningContext.build(net, route, sensing.graph, odd=scenario.odd, limits=limits,
+                                         horizon_steps=scenario.planner.horizon_steps,
+                                         step_s=scenario.planner.step_s, statics=sensing.statics,
+                                         terrain=sensing.terrain, sensor_height=scenario.sensor.height_m,
+                                         sensor_range=scenario.sensor.range_m,
+                                         game=game)
+        planner = make_planner(planner_kind, planning)
+        tracker = ObservationTracker(sensing, net)
         perceived = sense(sensing, snap)
         hidden = HiddenSet.initial(sensing.graph, perceived.cleared, snap.t, scenario.odd)
         # a pursuer present from t = 0 is admissible wherever it is: nothing was known before
@@ -119,8 +141,13 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                          bool(snap.sumo_collisions)))
             if snap.t >= scenario.duration_s - 1e-9 or state.s >= scenario.ego.goal_s:
                 break
-            obs = Observation(t=snap.t, ego=state, speed_limit=route_speed_limit(route, net, state.s),
+            detected, obstacles, adversaries = tracker.update(snap, perceived.detected)
+            state = EgoState(s=state.s, l=state.l, v_lon=state.v_lon, v_lat=state.v_lat, t=snap.t)
+            world = WorldView(t=snap.t, ego=state, speed_limit=planning.speed_limit(state.s), obstacles=obstacles,
+                              adversaries=adversaries, hidden=hidden, detected=detected,
                               visibility=perceived.visibility)
+            obs = Observation(t=snap.t, ego=state, speed_limit=world.speed_limit, visibility=perceived.visibility,
+                              world=world)
             t0 = time.perf_counter()
             decision = planner.tick(obs, dt)
             plan_ms = (time.perf_counter() - t0) * 1e3
@@ -143,8 +170,10 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
             fixed = h.due_pursuers(snap.t + dt, in_hidden_set=False)
             snap = h.step(ego_command(route, state), snap)
             perceived = sense(sensing, snap)
-            if fixed:
-                before = hidden.propagate(dt)
+            now_seen = {snap.others.ids[k] for k in np.flatnonzero(perceived.detected)}
+            lost = tracker.lost(now_seen, dt, scenario.odd, planning.game.lane_vmax)
+            if fixed or len(lost):
+                before = hidden.propagate(dt).insert(lost)
                 for i in fixed:
                     p = scenario.pursuers[i]
                     admissible[i] = (p.lane in sensing.graph.lane_ids and contains_vehicle(

@@ -237,6 +237,25 @@ class HiddenSet:
         """``propagate(dt)`` then ``observe(visible)`` in one kernel call."""
         return self._run(dt, visible)
 
+    def insert(self, shadows: ShadowArrays) -> "HiddenSet":
+        """The set with more shadows added (e.g. the reach of a tracked vehicle that has just
+        gone out of sight). Overlapping shadows fuse; a fused shadow keeps only anchors that
+        hold for all its members, so the new ones (which carry none) make it lose them."""
+        if len(shadows) == 0:
+            return self
+        n = len(shadows)
+        add = np.zeros((_k.NCOL, n))
+        add[_k.LANE] = shadows.lane
+        add[_k.LO] = shadows.lo
+        add[_k.HI] = shadows.hi
+        add[_k.VHI] = np.minimum(shadows.v_hi, self.model.cap[np.asarray(shadows.lane, dtype=np.int64)])
+        add[_k.OPEN] = shadows.open_rear
+        S = np.ascontiguousarray(np.concatenate([self.state, add], axis=1))
+        a = self.model._arrays
+        merged = _k._merge(S, self.t, a[9], a[10], a[11])
+        merged.setflags(write=False)
+        return HiddenSet(self.model, self.t, merged)
+
     def copy(self) -> "HiddenSet":
         """An independent handle (the state is immutable, so nothing is copied)."""
         return HiddenSet(self.model, self.t, self.state)

@@ -35,6 +35,7 @@ class Observation:
         speed_limit: legal speed at the ego's position [m/s].
         observed: observed vehicles (a planner-specific arrays type), or None.
         visibility: the current field of view on the lanes of interest, or None.
+        world: the full world view (``occsim.planning.world.WorldView``), or None.
     """
 
     t: float
@@ -42,6 +43,7 @@ class Observation:
     speed_limit: float
     observed: object = None
     visibility: object = None
+    world: object = None
 
 
 @dataclass(frozen=True, eq=False)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from occsim.errors import OccsimInputError
-from occsim.game.ego import EgoLimits
 from occsim.planning.base import Planner, PlannerKind
 
 
@@ -14,8 +13,13 @@ def parse_kind(name: str) -> PlannerKind:
         raise OccsimInputError(f"unknown planner {name!r} (choose from {', '.join(k.value for k in PlannerKind)})") from None
 
 
-def make_planner(kind: PlannerKind, limits: EgoLimits, context=None) -> Planner:
-    if kind is PlannerKind.NAIVE:
-        from occsim.planning.lane_keep import LaneKeepPlanner
-        return LaneKeepPlanner(limits)
-    raise OccsimInputError(f"planner {kind.value!r} is not available yet in this version")
+def make_planner(kind: PlannerKind, context) -> Planner:
+    """A fresh planner of ``kind`` on a ``PlanningContext``."""
+    if kind is PlannerKind.HYBRID:
+        from occsim.planning.hybrid import HybridPlanner
+        return HybridPlanner(context)
+    if kind is PlannerKind.BASELINE:
+        from occsim.planning.baseline import BaselinePlanner
+        return BaselinePlanner(context)
+    from occsim.planning.naive import NaivePlanner
+    return NaivePlanner(context)

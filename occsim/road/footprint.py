@@ -1,4 +1,5 @@
-"""Exact overlap of oriented rectangles (separating axis test): the harness's collision signal."""
+"""Vehicle footprints: exact overlap of oriented rectangles (separating axis test). The
+harness uses it as the collision signal and the planners to keep clear of observed vehicles."""
 
 from __future__ import annotations
 

@@ -14,7 +14,7 @@ def write_flow_file(flows: tuple[FlowSpec, ...], path: Path, end_s: float) -> Pa
     """Write flows with exponentially distributed headways (SUMO draws them from ``--seed``)."""
     lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<routes>",
              f'    <vType id="{BACKGROUND_TYPE}" vClass="passenger" length="4.5" width="1.8" '
-             'accel="2.6" decel="4.5" emergencyDecel="8" sigma="0.5" lcOpposite="0" '
+             'accel="2.6" decel="4.5" emergencyDecel="8" sigma="0.5" speedFactor="1" speedDev="0" lcOpposite="0" '
              'color="0.3,0.5,1"/>']
     for i, f in enumerate(flows):
         if f.rate_vph <= 0:

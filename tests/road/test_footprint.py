@@ -1,7 +1,7 @@
 import numpy as np
 from shapely.geometry import Polygon
 
-from occsim.sim.collision import overlaps, rectangle_corners
+from occsim.road.footprint import overlaps, rectangle_corners
 
 
 def test_separating_axis_overlap_agrees_with_shapely_on_random_rectangles():

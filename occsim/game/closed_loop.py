@@ -1,0 +1,352 @@
+"""The closed-loop game's entry points: PlanSafe (Theorem 1) and PlayClosedLoop (paper Alg. 1).
+
+``GameContext.build`` precomputes everything that depends only on the scenario (route, lane
+graph, occupancy tables, Ω table, lane paths); ``plan_safe`` and ``play_closed_loop`` are then
+one numba call each (rollouts, occupancy lookups, interval-arithmetic danger test).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from occsim.game import _danger_kernels as K
+from occsim.game.danger import DangerParams, Pursuer
+from occsim.game.ego import EgoLimits, EgoState
+from occsim.game.lane_graph import LaneGraph, lanes_of_interest
+from occsim.game.manoeuvres import Manoeuvre, ManoeuvreParams, Rollouts, rollouts_from_work
+from occsim.game.observed import Observed
+from occsim.game.occupancy import OccupancyTables, RouteGrid, build_occupancy_tables
+from occsim.game.odd import ODD
+from occsim.game.safe_set import MAX_BANDS, CrossSection, SafeSetTable, lane_slots
+from occsim.game.shadows import ShadowArrays
+from occsim.road.lanes import RoadNetwork
+from occsim.road.route import Route
+
+_EMPTY = Observed.empty()
+
+@dataclass(frozen=True, eq=False)
+class GameContext:
+    """Everything the closed-loop game needs about one scenario, computed once.
+
+    Attributes:
+        net: the road network.
+        route: the ego route.
+        graph: the lanes of interest.
+        odd: the hidden vehicles' ODD.
+        limits: the ego's limits.
+        manoeuvres: manoeuvre-family parameters.
+        danger: shadow-splitting parameters.
+        grid: the route grid of the tables.
+        cross: the route's cross-section (lane bands, road edges).
+        tables: ego-to-lane occupancy tables.
+        safe: the Ω table.
+        lane_slot: (K,) own-lane slot per lane of interest (-1: not an own-direction lane).
+        lane_vmax: (K,) top speed of a hidden vehicle per lane [m/s].
+        v_cap: ego speed cap [m/s].
+        arrays: the arrays handed to the kernels (for Python-side use).
+        kernel: the same arrays as one StructRef kernel argument.
+        work_arrays: the kernels' preallocated workspace (one context per process, not
+            thread-safe).
+        work: the same workspace as a StructRef.
+    """
+
+    net: RoadNetwork
+    route: Route
+    graph: LaneGraph
+    odd: ODD
+    limits: EgoLimits
+    manoeuvres: ManoeuvreParams
+    danger: DangerParams
+    grid: RouteGrid
+    cross: CrossSection
+    tables: OccupancyTables
+    safe: SafeSetTable
+    lane_slot: np.ndarray
+    lane_vmax: np.ndarray
+    v_cap: float
+    arrays: K.KernelArrays
+    kernel: K.KernelContext
+    work_arrays: K.WorkArrays
+    work: K.KernelWork
+    _entry: dict = field(default_factory=dict, repr=False)
+
+    def call(self, dispatcher, *args):
+        """Call a kernel, after the first call through its compiled entry point: with these
+        argument types fixed per context this skips numba's type dispatch (~5 us a call)."""
+        ep = self._entry.get(dispatcher)
+        if ep is not None:
+            return ep(*args)
+        out = dispatcher(*args)
+        sig = tuple(dispatcher.typeof_pyval(a) for a in args)
+        cres = dispatcher.overloads.get(sig)
+        if cres is not None:
+            self._entry[dispatcher] = cres.entry_point
+        return out
+
+    @staticmethod
+    def build(net: RoadNetwork, route: Route, graph: LaneGraph | None = None, *, odd: ODD = ODD(),
+              limits: EgoLimits = EgoLimits(), manoeuvres: ManoeuvreParams = ManoeuvreParams(),
+              danger: DangerParams = DangerParams(), ds: float = 0.25, dl: float = 0.25) -> "GameContext":
+        graph = lanes_of_interest(net, route) if graph is None else graph
+        mp = manoeuvres
+        s_centres = -10.0 + (np.arange(int(np.ceil((route.length + 20.0) / ds))) + 0.5) * ds
+        cross = CrossSection.build(net, route, s_centres)
+        grid = RouteGrid.for_route(route, float(cross.road_lo.min()) + 0.5, float(cross.road_hi.max()) - 0.5,
+                                   ds=ds, dl=dl, psi_max=mp.psi_max, n_psi=mp.n_psi, pad=10.0)
+        assert grid.n_s == len(s_centres)
+        v_cap = mp.v_cap if mp.v_cap is not None else max(
+            net.lane(l).speed_limit for l in route.lane_ids if not net.lane(l).is_internal)
+        cells = int(np.ceil(v_cap * mp.dt / ds)) + 2
+        tables = build_occupancy_tables(route, graph, grid, limits, max_cells_per_query=max(cells, 2))
+        safe = SafeSetTable.build(net, route, grid, cross, limits, margin=mp.omega_margin)
+        slot = lane_slots(net, route, graph)
+        vmax = np.array([odd.v_max(float(v)) for v in graph.speed_limit])
+        t_total = mp.horizon_s + v_cap / -limits.a_lon_min + 1.0
+        paths = _paths(graph, vmax, t_total, odd)
+        mp_s, mp_l, mp_ok, mp_off = _route_maps(route, graph, cross)
+        lpx, lpy, lps, lvoff = _lane_polylines(graph)
+        fp = np.zeros(K.N_PARAMS)
+        fp[K.P_DT], fp[K.P_HORIZON] = mp.dt, mp.horizon_steps
+        fp[K.P_A_MIN], fp[K.P_A_MAX], fp[K.P_A_TOT] = limits.a_lon_min, limits.a_lon_max, limits.a_total
+        fp[K.P_A_LAT], fp[K.P_TAN_PSI], fp[K.P_V_CAP] = mp.a_lat, math.tan(mp.psi_max), v_cap
+        fp[K.P_VLAT_EPS], fp[K.P_HL], fp[K.P_HW] = mp.v_lat_eps, limits.length / 2, limits.width / 2
+        fp[K.P_D_LEAD], fp[K.P_LEAD_MARGIN] = odd.d_max, mp.lead_margin
+        fp[K.P_LAT_MARGIN], fp[K.P_LON_MARGIN], fp[K.P_ROAD_TOL] = mp.lat_margin, mp.lon_margin, mp.road_tol
+        fp[K.P_A_ODD], fp[K.P_D_ODD], fp[K.P_V_TOL], fp[K.P_L_MIN] = odd.a_max, odd.d_max, odd.v_tol, odd.l_min
+        fp[K.P_SPLIT_P], fp[K.P_SPLIT_V] = danger.split_p, danger.split_v
+        fp[K.P_MIN_DP], fp[K.P_MIN_DV] = danger.min_dp, danger.min_dv
+        fp[K.P_MAX_BOXES], fp[K.P_MAX_DEPTH], fp[K.P_OPEN_REAR_T] = danger.max_boxes, danger.max_depth, t_total
+        acc = np.array([limits.a_lon_min, limits.a_lon_min / 2, 0.0, limits.a_lon_max])
+        kc = K.KernelArrays(
+            fp=fp, grid=grid.as_vector(), acc=acc,
+            rpx=np.ascontiguousarray(route.path.xy[:, 0]), rpy=np.ascontiguousarray(route.path.xy[:, 1]),
+            rps=np.ascontiguousarray(route.path.s),
+            n_band=cross.n_band, band_c=cross.centre, band_h=cross.half, band_own=cross.own.astype(np.int64),
+            road_lo=cross.road_lo, road_hi=cross.road_hi,
+            om_valid=safe.valid, om_run=safe.run_end, om_slot=safe.slot.astype(np.int64),
+            lpx=lpx, lpy=lpy, lps=lps, lvoff=lvoff, lane_slot=slot, lane_vmax=vmax,
+            mp_s=mp_s, mp_l=mp_l, mp_ok=mp_ok, mp_off=mp_off,
+            LO=tables.LO, HI=tables.HI, PRES=tables.PRES, CERT=tables.CERT,
+            off=tables.off, i0=tables.i0, nw=tables.nw, **paths)
+        n_m = 4 * (MAX_BANDS + 1)
+        n_t = mp.horizon_steps + int(np.ceil(v_cap / -limits.a_lon_min / mp.dt)) + 4
+        nk = len(graph)
+        pmax = kc.path_lane.shape[1]
+        work = K.WorkArrays(
+            S=np.zeros((n_m, n_t)), L=np.zeros((n_m, n_t)), VLON=np.zeros((n_m, n_t)), VLAT=np.zeros((n_m, n_t)),
+            mi=np.zeros((n_m, 6), dtype=np.int64), mf=np.zeros((n_m, 4)),
+            OCC_LO=np.zeros((n_m, nk, n_t)), OCC_HI=np.zeros((n_m, nk, n_t)),
+            OCC_PRES=np.zeros((n_m, nk, n_t), dtype=np.uint8), OCC_CERT=np.zeros((n_m, nk, n_t)),
+            WIN=np.zeros((n_m, nk, 2), dtype=np.int64), need=np.zeros(nk, dtype=np.uint8),
+            STK=np.zeros((2 * danger.max_depth + 8, 5)), EP=np.zeros((6, pmax)),
+            last_good=np.full(1, -1, dtype=np.int64))
+        kc = K.KernelArrays(*(np.ascontiguousarray(a) for a in kc))
+        return GameContext(net=net, route=route, graph=graph, odd=odd, limits=limits, manoeuvres=mp,
+                           danger=danger, grid=grid, cross=cross, tables=tables, safe=safe,
+                           lane_slot=slot, lane_vmax=vmax, v_cap=float(v_cap), arrays=kc,
+                           kernel=K.KernelContext(*kc), work_arrays=work, work=K.KernelWork(*work))
+
+    # -- helpers for callers and references
+    def kernel_observed(self, observed: Observed | None, t: float) -> K.KernelObserved:
+        o = observed if observed is not None else _EMPTY
+        return K.KernelObserved(lane=o.lane, s=o.lane_s, v=o.speed, length=o.length, width=o.width,
+                                x=o.x, y=o.y, yaw=o.yaw, dt=float(t - o.t))
+
+    @property
+    def own_lane_ids(self) -> tuple[str, ...]:
+        """Non-internal lanes of the ego's direction across the route (Ω's lanes)."""
+        out = []
+        for i in range(len(self.cross.n_band)):
+            for b in range(self.cross.n_band[i]):
+                lid = self.cross.lane_ids[i, b]
+                if self.cross.own[i, b] and not self.net.lane(lid).is_internal:
+                    out.append(lid)
+        return tuple(dict.fromkeys(out))
+
+    def slot_of_lane(self, lane_id: str) -> int:
+        for i in range(len(self.cross.n_band)):
+            for b in range(self.cross.n_band[i]):
+                if self.cross.lane_ids[i, b] == lane_id:
+                    return b
+        return -1
+
+    def observed_route_s(self, observed: Observed, t: float) -> list[tuple[float, bool]]:
+        """Route arc length of each observed vehicle predicted to time t (ok False off-route)."""
+        kc = self.arrays
+        out = []
+        for q in range(len(observed)):
+            k = int(observed.lane[q])
+            if k < 0:
+                out.append((0.0, False))
+                continue
+            sig = observed.lane_s[q] + observed.speed[q] * (t - observed.t)
+            s, _, ok = K._route_coords(k, sig, kc.mp_s, kc.mp_l, kc.mp_ok, kc.mp_off)
+            out.append((float(s), bool(ok)))
+        return out
+
+    def paths_of(self, lane: int) -> list[list[tuple[int, float]]]:
+        """The lane paths (lane, offset) from ``lane`` the danger test follows."""
+        kc = self.arrays
+        return [[(int(kc.path_lane[p, q]), float(kc.path_off[p, q])) for q in range(kc.path_n[p])]
+                for p in range(kc.lane_path0[lane], kc.lane_path0[lane + 1])]
+
+
+def _paths(graph: LaneGraph, vmax: np.ndarray, t_total: float, odd: ODD) -> dict:
+    """Every successor path from each lane, followed while a pursuer starting anywhere on the
+    first lane could still get there (length + top speed x total time + stopping distance)."""
+    all_paths: list[list[tuple[int, float]]] = []
+    start = [0]
+    for k in range(len(graph)):
+        reach = graph.length[k] + float(vmax.max()) * t_total + float(vmax.max()) ** 2 / (2 * odd.d_max) + 50.0
+        stack = [[(k, 0.0)]]
+        while stack:
+            p = stack.pop()
+            j, off = p[-1]
+            nxt_off = off + float(graph.length[j])
+            succ = [s for s in graph.successors[j] if s not in [q for q, _ in p]]
+            if nxt_off >= reach or not succ:
+                all_paths.append(p)
+                continue
+            for s in succ:
+                stack.append(p + [(s, nxt_off)])
+        start.append(len(all_paths))
+    pmax = max(len(p) for p in all_paths)
+    n = len(all_paths)
+    lane = np.zeros((n, pmax), dtype=np.int64)
+    off = np.zeros((n, pmax))
+    cnt = np.zeros(n, dtype=np.int64)
+    vcap = np.zeros(n)
+    for i, p in enumerate(all_paths):
+        cnt[i] = len(p)
+        for q, (j, o) in enumerate(p):
+            lane[i, q], off[i, q] = j, o
+        vcap[i] = max(vmax[j] for j, _ in p)
+    return dict(path_lane=lane, path_off=off, path_n=cnt, path_vcap=vcap,
+                lane_path0=np.array(start, dtype=np.int64))
+
+
+def _route_maps(route: Route, graph: LaneGraph, cross: CrossSection):
+    """Per lane, its route Frenet coordinates every metre of lane arc length, where the lane
+    runs along the route (same or opposite direction) within the road."""
+    s_all, l_all, ok_all, off = [], [], [], [0]
+    road = float(cross.road_hi.max()) + 1.0
+    for k, lane in enumerate(graph.lanes):
+        sig = np.arange(int(np.ceil(lane.length)) + 2, dtype=float)
+        if lane.id in route.lane_ids:
+            s = route.path_s(lane.id, 0.0) + sig
+            l = np.zeros_like(sig)
+            ok = np.ones(len(sig), dtype=np.uint8)
+        else:
+            xy = lane.centre.position(sig)
+            s, l = route.path.project(xy)
+            back = route.path.position(s, l)
+            align = np.abs(np.cos(lane.centre.heading(sig) - route.path.heading(s)))
+            ok = ((np.hypot(*(back - xy).T) < 0.05) & (np.abs(l) <= road) & (align > 0.95)
+                  & (s >= 0) & (s <= route.length)).astype(np.uint8)
+        s_all.append(s)
+        l_all.append(l)
+        ok_all.append(ok)
+        off.append(off[-1] + len(sig))
+    return (np.concatenate(s_all), np.concatenate(l_all), np.concatenate(ok_all),
+            np.array(off, dtype=np.int64))
+
+
+def _lane_polylines(graph: LaneGraph):
+    xs, ys, ss, off = [], [], [], [0]
+    for lane in graph.lanes:
+        xs.append(lane.centre.xy[:, 0])
+        ys.append(lane.centre.xy[:, 1])
+        ss.append(lane.centre.s)
+        off.append(off[-1] + len(lane.centre.s))
+    return (np.concatenate(xs), np.concatenate(ys), np.concatenate(ss), np.array(off, dtype=np.int64))
+
+
+_NO_SHADOWS = (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.bool_))
+
+
+def _shadow_arrays(shadows: ShadowArrays | None):
+    if shadows is None or len(shadows) == 0:
+        return _NO_SHADOWS
+    return (np.ascontiguousarray(shadows.lane, dtype=np.int64), np.ascontiguousarray(shadows.lo, dtype=np.float64),
+            np.ascontiguousarray(shadows.hi, dtype=np.float64), np.ascontiguousarray(shadows.v_hi, dtype=np.float64),
+            np.ascontiguousarray(shadows.open_rear, dtype=np.bool_))
+
+
+def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | None, ctx: GameContext) -> bool:
+    """Theorem 1 at a waypoint: True iff for every pursuer state of every shadow (each on its
+    own) some feasible manoeuvre reaches Ω uncaught. False when no manoeuvre is feasible
+    (then the ego could not even avoid the observed vehicles)."""
+    sh = _shadow_arrays(shadows)
+    return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ctx.kernel_observed(observed, ego.t), *sh,
+                         float(ego.s), float(ego.l), float(ego.v_lon), float(ego.v_lat), ctx.work))
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopVerdicts:
+    """Per-manoeuvre verdicts of PlayClosedLoop.
+
+    Attributes:
+        rollouts: the rolled-out family.
+        escapes_pursuer: (M,) True where the detected pursuer cannot catch the rollout.
+        shadows_escaped: (M,) number of shadow pursuer boxes the rollout escapes on its own.
+        n_boxes: number of shadow pursuer boxes.
+        choice: index of the chosen manoeuvre.
+    """
+
+    rollouts: Rollouts
+    escapes_pursuer: np.ndarray
+    shadows_escaped: np.ndarray
+    n_boxes: int
+    choice: int
+
+    @property
+    def manoeuvre(self) -> Manoeuvre:
+        return self.rollouts.manoeuvres[self.choice]
+
+    @property
+    def safe(self) -> bool:
+        """The chosen manoeuvre escapes the pursuer and every shadow."""
+        c = self.choice
+        return bool(self.rollouts.feasible[c] and self.escapes_pursuer[c] and self.shadows_escaped[c] == self.n_boxes)
+
+
+def closed_loop_verdicts(ego: EgoState, pursuer: Pursuer | None, shadows: ShadowArrays | None,
+                         observed: Observed | None, ctx: GameContext) -> ClosedLoopVerdicts:
+    """Evaluate every manoeuvre against the detected pursuer and the remaining shadows and
+    choose: escape the pursuer first, then as many shadows as possible, then the most progress
+    (where the rollout finally stops). With no feasible manoeuvre: full braking in lane."""
+    obs = observed if observed is not None else Observed.empty(ego.t)
+    if pursuer is not None:
+        obs = obs.without(pursuer.id)
+    sh = _shadow_arrays(shadows)
+    n_m = ctx.work_arrays.mi.shape[0]
+    esc = np.zeros(n_m, dtype=np.int64)
+    cov = np.zeros(n_m, dtype=np.int64)
+    pk = -1 if pursuer is None else int(pursuer.lane)
+    prear = 0.0 if pursuer is None else pursuer.rear
+    plen = 0.0 if pursuer is None else pursuer.length
+    pv = 0.0 if pursuer is None else pursuer.speed
+    n = ctx.call(K.closed_loop_kernel, ctx.kernel, ctx.kernel_observed(obs, ego.t), *sh, float(ego.s),
+                 float(ego.l), float(ego.v_lon), float(ego.v_lat), pk, float(prear), float(plen), float(pv),
+                 ctx.work, esc, cov)
+    r = rollouts_from_work(ego, ctx.work_arrays, n, ctx.limits, ctx.v_cap, ctx.manoeuvres.dt,
+                           ctx.manoeuvres.v_lat_eps)
+    n_boxes = 0
+    for i in range(len(sh[0])):
+        n_boxes += int(sh[2][i] - sh[1][i] >= ctx.odd.l_min) + int(sh[4][i])
+    prog = r.progress()
+    feas = r.feasible
+    keys = [(bool(feas[m]), bool(esc[m]), int(cov[m]), float(prog[m]) if feas[m] else -np.inf, -m)
+            for m in range(n)]
+    choice = max(range(n), key=lambda m: keys[m]) if any(feas) else 0
+    return ClosedLoopVerdicts(rollouts=r, escapes_pursuer=esc[:n].astype(bool), shadows_escaped=cov[:n].copy(),
+                              n_boxes=n_boxes, choice=int(choice))
+
+
+def play_closed_loop(ego: EgoState, pursuer: Pursuer | None, shadows: ShadowArrays | None,
+                     observed: Observed | None, ctx: GameContext) -> Manoeuvre:
+    """PlayClosedLoop: the manoeuvre to execute now (re-evaluate every tick)."""
+    return closed_loop_verdicts(ego, pursuer, shadows, observed, ctx).manoeuvre

@@ -1,0 +1,239 @@
+"""Trajectory-specific danger zones D̄_i and the danger zone D = ∩_i D̄_i (paper appendix).
+
+A pursuer is a vehicle on a lane of interest: rear at lane arc length p, body [p, p + length]
+(the lane's cross-sections over that span), speed v in [0, v_max], acceleration in
+[-d_max, a_max], never reversing, speed at most the largest limit (+ v_tol) on its way, and free
+to take any successor at a lane's end. Over a time step its front lies in
+[p + len + dmin(v, t_n), p + len + dmax(v, t_n+1)] (full braking / full acceleration), so a
+rollout's occupancy interval of a lane is touched exactly when the two intervals overlap.
+A box of states (p in [p_lo, p_hi], v in [v_lo, v_hi]) uses the extreme corners, which makes
+"the box is dangerous" mean "some state of it is".
+
+Follower rule (DESIGN §1). While the ego is certainly present in one of its own-direction lanes
+(centre within the lane's half width + half the ego's width; see occupancy.py) and every
+pursuer of the box on that path is behind the ego's rear there, a pursuer whose front is in
+that lane brakes so as not to run into the ego; it collides only if braking at d_max from the
+moment the ego was there cannot avoid it (bounded by the foremost, fastest state of the box at
+that moment, and, for pursuers entering the lane later, by braking from the lane start at the
+fastest speed they can have there). The rule ends when the ego leaves the lane. A longer
+vehicle is the union of l_min-long ones moving together, so boxes use l_min.
+
+After the rollout the ego stands still in Ω for ever: any pursuer that can still come to its
+final occupancy then counts, except a follower braking behind it.
+
+``box_danger_reference`` re-implements the test step by step in plain Python for the agreement
+test with the kernel.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from occsim.game import _danger_kernels as K
+from occsim.game.ego import EgoState
+from occsim.game.manoeuvres import RolloutStatus
+
+
+@dataclass(frozen=True)
+class DangerParams:
+    """How PlanSafe splits shadows into boxes of pursuer states.
+
+    Attributes:
+        split_p: position scale when choosing the axis to bisect [m].
+        split_v: speed scale when choosing the axis to bisect [m/s].
+        min_dp: boxes narrower than this in position are not split further [m].
+        min_dv: boxes narrower than this in speed are not split further [m/s].
+        max_boxes: boxes examined per PlanSafe call before giving up (answer: unsafe).
+        max_depth: bisection depth limit.
+    """
+
+    split_p: float = 2.0
+    split_v: float = 2.0
+    min_dp: float = 0.25
+    min_dv: float = 0.25
+    max_boxes: int = 400
+    max_depth: int = 14
+
+
+@dataclass(frozen=True)
+class Pursuer:
+    """A detected pursuer.
+
+    Attributes:
+        lane: index into the LaneGraph.
+        lane_s: arc length of its centre along the lane [m].
+        length: body length [m].
+        speed: speed along the lane [m/s].
+        id: its id among the observed vehicles (excluded from them when given), or None.
+    """
+
+    lane: int
+    lane_s: float
+    length: float
+    speed: float
+    id: str | None = None
+
+    @property
+    def rear(self) -> float:
+        return self.lane_s - self.length / 2
+
+
+@dataclass(frozen=True, eq=False)
+class RolloutOccupancy:
+    """Occupancy of the lanes of interest by each rollout, per step (last index: final pose).
+
+    Attributes:
+        lo: (M, K, N) lowest lane arc length the ego may touch [m] (+inf: none).
+        hi: (M, K, N) highest [m] (-inf: none).
+        present: (M, K, N) ego certainly in the lane during the step.
+        cert_lo: (M, K, N) lowest arc length the ego certainly covers at the step's start [m].
+        n_steps: (M,) valid steps per rollout.
+    """
+
+    lo: np.ndarray
+    hi: np.ndarray
+    present: np.ndarray
+    cert_lo: np.ndarray
+    n_steps: np.ndarray
+
+
+def _needed(ctx, lanes) -> None:
+    K.mark_needed_lanes(ctx.kernel, ctx.work, np.asarray(lanes, dtype=np.int64))
+
+
+def rollout_occupancy(ego: EgoState, observed, ctx, lanes=None) -> tuple:
+    """(Rollouts, RolloutOccupancy) of the family from ``ego``, for ``lanes`` (default: all)."""
+    from occsim.game.manoeuvres import roll_out
+
+    r = roll_out(ego, observed, ctx)
+    lanes = range(len(ctx.graph)) if lanes is None else lanes
+    _needed(ctx, list(lanes))
+    K.rollout_occupancy_kernel(ctx.kernel, ctx.work, len(r))
+    w = ctx.work_arrays
+    m = len(r)
+    occ = RolloutOccupancy(lo=w.OCC_LO[:m].copy(), hi=w.OCC_HI[:m].copy(),
+                           present=w.OCC_PRES[:m].astype(bool), cert_lo=w.OCC_CERT[:m].copy(),
+                           n_steps=r.n_steps.copy())
+    return r, occ
+
+
+def rollout_danger(ego: EgoState, observed, ctx, lane: int, rear, speed, length: float) -> np.ndarray:
+    """(M, P) True where rollout m can be caught by the point pursuer state p (rear [m],
+    speed [m/s] on ``lane``); rows of rejected rollouts are all True."""
+    rear = np.ascontiguousarray(rear, dtype=np.float64)
+    speed = np.ascontiguousarray(speed, dtype=np.float64)
+    from occsim.game.manoeuvres import roll_out
+
+    r = roll_out(ego, observed, ctx)
+    _needed(ctx, [lane])
+    K.rollout_occupancy_kernel(ctx.kernel, ctx.work, len(r))
+    out = np.zeros((len(r), len(rear)), dtype=np.uint8)
+    K.point_danger_kernel(ctx.kernel, ctx.work, len(r), int(lane), rear, speed, float(length), out)
+    out = out.astype(bool)
+    # a duplicate is the same trajectory as the first 'brake now' rollout
+    first = [m for m in range(len(r)) if r.status[m] == RolloutStatus.FEASIBLE and r.omega_step[m] == 0
+             and r.manoeuvres[m].lat_duration == 0]
+    for m in range(len(r)):
+        if r.status[m] == RolloutStatus.DUPLICATE and first:
+            out[m] = out[first[0]]
+    return out
+
+
+def danger_zone(ego: EgoState, observed, ctx, lane: int, rear, speed, length: float) -> np.ndarray:
+    """(P,) membership of point pursuer states in D = ∩ over feasible rollouts of D̄_i
+    (everything is dangerous when no rollout is feasible)."""
+    from occsim.game.manoeuvres import roll_out
+
+    d = rollout_danger(ego, observed, ctx, lane, rear, speed, length)
+    feas = roll_out(ego, observed, ctx).feasible
+    if not feas.any():
+        return np.ones(d.shape[1], dtype=bool)
+    return d[feas].all(axis=0)
+
+
+# ------------------------------------------------------------------ slow reference
+
+def _dmin(v, t, d):
+    return v * t - 0.5 * d * t * t if t < v / d else v * v / (2 * d)
+
+
+def _dmax(v, t, a, V):
+    if v >= V:
+        return v * t
+    t1 = (V - v) / a
+    return v * t + 0.5 * a * t * t if t <= t1 else v * t1 + 0.5 * a * t1 * t1 + V * (t - t1)
+
+
+def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: float, p_hi: float,
+                         v_lo: float, v_hi: float, length: float) -> bool:
+    """Plain-Python version of the kernel's box test for rollout r (same model, written as
+    'enumerate paths, then walk the steps with a per-lane follower record')."""
+    dt, a, d = ctx.manoeuvres.dt, ctx.odd.a_max, ctx.odd.d_max
+    nf = int(occ.n_steps[r]) - 1
+    for path in ctx.paths_of(lane):
+        V = max(max(ctx.lane_vmax[j] for j, _ in path), v_hi)
+        f_lo, f_hi = p_lo + length, p_hi + length
+        follow: dict[int, tuple] = {}            # q -> (t_e, X_e, U_e, entrants, U_entry)
+
+        def bound_now(n, state, base):
+            x = base
+            for q, _ in state.items():
+                j, off = path[q]
+                x = min(x, occ.cert_lo[r, j, n] + off)
+            return x
+
+        for n in range(nf):
+            t0, t1 = n * dt, (n + 1) * dt
+            lo_front = f_lo + _dmin(v_lo, t0, d)
+            up0 = bound_now(n, follow, f_hi + _dmax(v_hi, t0, a, V))
+            for q, (j, off) in enumerate(path):
+                if ctx.lane_slot[j] < 0:
+                    continue
+                if not occ.present[r, j, n]:
+                    follow.pop(q, None)
+                elif q not in follow and occ.lo[r, j, n] <= occ.hi[r, j, n] and up0 < occ.lo[r, j, n] + off:
+                    u_ent = min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo)))
+                    follow[q] = (t0, up0, min(V, v_hi + a * t0), lo_front < off, u_ent)
+            up1 = bound_now(n + 1, follow, f_hi + _dmax(v_hi, t1, a, V))
+            for q, (j, off) in enumerate(path):
+                lo_, hi_ = occ.lo[r, j, n], occ.hi[r, j, n]
+                if lo_ > hi_:
+                    continue
+                if q in follow:
+                    te, xe, ue, ent, uent = follow[q]
+                    reach = xe + _dmin(ue, t1 - te, d)
+                    if ent:
+                        reach = max(reach, off + _dmin(uent, t1 - te, d))
+                    if reach >= lo_ + off:
+                        return True
+                elif lo_front <= hi_ + off + length and up1 >= lo_ + off:
+                    return True
+        tf = nf * dt
+        upf = bound_now(nf, follow, f_hi + _dmax(v_hi, tf, a, V))
+        for q, (j, off) in enumerate(path):
+            lo_, hi_ = occ.lo[r, j, nf], occ.hi[r, j, nf]
+            if lo_ > hi_:
+                continue
+            if ctx.lane_slot[j] >= 0 and occ.present[r, j, nf]:
+                if q in follow:
+                    te, xe, ue, ent, uent = follow[q]
+                    reach = xe + ue ** 2 / (2 * d)
+                    if ent:
+                        reach = max(reach, off + uent ** 2 / (2 * d))
+                    if reach >= lo_ + off:
+                        return True
+                    continue
+                if upf < lo_ + off:
+                    reach = upf + min(V, v_hi + a * tf) ** 2 / (2 * d)
+                    if f_lo + _dmin(v_lo, tf, d) < off:
+                        u2 = min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo)))
+                        reach = max(reach, off + u2 ** 2 / (2 * d))
+                    if reach >= lo_ + off:
+                        return True
+                    continue
+            if f_lo + v_lo ** 2 / (2 * d) <= hi_ + off + length:
+                return True
+    return False

@@ -1,0 +1,351 @@
+"""Ego footprint -> lane occupancy: for every lane of interest, the interval of lane arc length
+that the ego's footprint may touch, tabulated over an (s, l, heading deviation) grid of the
+route so that the danger kernel does a lookup instead of geometry.
+
+What "touch" means. A lane is the union of its cross-sections (segments of the lane's width
+perpendicular to its centreline) plus a disc of half the width at each turning vertex (a round
+join). A hidden vehicle whose body spans lane arc lengths [a, b] occupies the cross-sections
+in [a, b] (any vehicle no wider than its lane and aligned with it lies inside them on a
+straight lane). The ego footprint is the rectangle centred at ``path.position(s, l)`` with
+heading ``path.heading(s) + psi``, ``psi = atan2(v_lat, v_lon)``.
+
+Soundness of a table cell. For the cell's reference pose (cell centre, bin centre heading)
+every footprint of the cell lies within ``r = r_trans + 2 rho sin((dtheta + psi_half)/2)`` of
+the reference rectangle R (``r_trans``: largest centre displacement over the cell, exact
+because positions are piecewise affine in (s, l); ``dtheta``: largest path heading change over
+the cell; ``rho``: half diagonal). A cross-section at segment coordinate u meeting such a
+footprint therefore has a point within r of R: that point of R has |w| <= W/2 + r and u-coordinate
+within r of u. Hence u lies in [min u, max u] of R clipped to the slab |w| <= W/2 + r, widened
+by r, and intersected with the segment's span: the table stores the hull of these intervals
+over the lane's segments (plus the join discs tested at distance W/2 + r). The hull may be
+larger than the true set, never smaller.
+
+Also stored: *certain presence* (every pose's centre lies within W/2 + W_ego/2 - margin of the
+lane centre, measured inside one segment: the follower trigger, see danger.py) and the
+smallest arc length certainly covered (from R eroded by r, which lies inside every footprint
+of the cell), an upper bound of the ego's rear on that lane.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from occsim.game import _danger_kernels as K
+from occsim.game.ego import EgoLimits
+from occsim.game.lane_graph import LaneGraph
+from occsim.road.route import Route
+
+
+@dataclass(frozen=True)
+class RouteGrid:
+    """A regular grid over ego poses on the route.
+
+    Attributes:
+        s0: path arc length of the first cell's lower edge [m].
+        ds: cell size along the path [m].
+        n_s: number of cells along the path.
+        l0: lateral offset of the first cell's lower edge [m].
+        dl: cell size across the path [m].
+        n_l: number of cells across the path.
+        psi_max: largest heading deviation from the path covered by the tables [rad].
+        n_psi: number of heading-deviation bins over [-psi_max, psi_max].
+    """
+
+    s0: float
+    ds: float
+    n_s: int
+    l0: float
+    dl: float
+    n_l: int
+    psi_max: float
+    n_psi: int
+
+    @staticmethod
+    def for_route(route: Route, l_lo: float, l_hi: float, *, ds: float = 0.25, dl: float = 0.25,
+                  psi_max: float = 0.25, n_psi: int = 3, pad: float = 10.0) -> "RouteGrid":
+        """Cover the route (plus ``pad`` metres at both ends) and lateral centres [l_lo, l_hi]."""
+        s0 = -pad
+        n_s = int(np.ceil((route.length + 2 * pad) / ds))
+        l0 = float(np.floor(l_lo / dl) * dl)
+        n_l = int(np.ceil((l_hi - l0) / dl))
+        return RouteGrid(s0=s0, ds=ds, n_s=n_s, l0=l0, dl=dl, n_l=n_l, psi_max=psi_max, n_psi=n_psi)
+
+    def s_centres(self) -> np.ndarray:
+        return self.s0 + (np.arange(self.n_s) + 0.5) * self.ds
+
+    def l_centres(self) -> np.ndarray:
+        return self.l0 + (np.arange(self.n_l) + 0.5) * self.dl
+
+    def psi_centres(self) -> np.ndarray:
+        w = 2 * self.psi_max / self.n_psi
+        return -self.psi_max + (np.arange(self.n_psi) + 0.5) * w
+
+    def cell(self, s: float, l: float, psi: float = 0.0) -> tuple[int, int, int]:
+        """Indices of the cell holding the pose; ValueError outside the grid."""
+        i = int(np.floor((s - self.s0) / self.ds))
+        j = int(np.floor((l - self.l0) / self.dl))
+        if not (0 <= i < self.n_s and 0 <= j < self.n_l) or abs(psi) > self.psi_max:
+            raise ValueError(f"pose (s={s}, l={l}, psi={psi}) is outside the route grid")
+        k = min(int(np.floor((psi + self.psi_max) / (2 * self.psi_max / self.n_psi))), self.n_psi - 1)
+        return i, j, k
+
+    def as_vector(self) -> np.ndarray:
+        return np.array([self.s0, self.ds, self.l0, self.dl, self.psi_max,
+                         self.n_s, self.n_l, self.n_psi], dtype=np.float64)
+
+
+def cell_pieces(route: Route, grid: RouteGrid):
+    """Split every s-cell at the path's vertices into pieces of one path segment each.
+
+    Returns (cell index (P,), reference centres cx, cy (P, n_l), heading (P,), centre
+    displacement bound r_trans (P, n_l)). Within a piece the heading is constant and
+    positions are affine in (s, l), so the bound is exact and no heading term is needed.
+    """
+    path = route.path
+    edges = grid.s0 + np.arange(grid.n_s + 1) * grid.ds
+    cuts = np.union1d(edges, path.s[1:-1][(path.s[1:-1] > edges[0]) & (path.s[1:-1] < edges[-1])])
+    a, b = cuts[:-1], cuts[1:]
+    keep = b - a > 1e-9
+    a, b = a[keep], b[keep]
+    cell = np.minimum(np.floor((0.5 * (a + b) - grid.s0) / grid.ds).astype(int), grid.n_s - 1)
+    mid = 0.5 * (a + b)
+    lc = grid.l_centres()
+    pos = path.position(mid[:, None], lc[None, :])
+    hd = path.heading(mid)
+    eps = 1e-9
+    r_trans = np.zeros((len(a), grid.n_l))
+    for s_end in (a + eps, b - eps):
+        for dl_sign in (-0.5, 0.5):
+            p = path.position(s_end[:, None], (lc + dl_sign * grid.dl)[None, :])
+            r_trans = np.maximum(r_trans, np.hypot(p[..., 0] - pos[..., 0], p[..., 1] - pos[..., 1]))
+    return cell, pos[..., 0].copy(), pos[..., 1].copy(), hd, r_trans
+
+
+def cell_inflation(route: Route, grid: RouteGrid, limits: EgoLimits):
+    """Reference poses of the cells and their inflation radii.
+
+    Returns (cx, cy) (n_s, n_l) centre positions, (n_s,) reference path headings,
+    (n_s, n_l) centre displacement bound r_trans and (n_s,) path heading change dtheta.
+    """
+    path = route.path
+    sc = grid.s_centres()
+    lc = grid.l_centres()
+    pos = path.position(sc[:, None], lc[None, :])
+    hd = path.heading(sc)
+    eps = 1e-7
+    edges = grid.s0 + np.arange(grid.n_s + 1) * grid.ds
+    l_edges = grid.l0 + np.array([np.arange(grid.n_l), np.arange(grid.n_l) + 1]) * grid.dl  # (2, n_l)
+    # candidate arc lengths: both cell ends (from inside) and both sides of each path vertex
+    cand_s = [edges[:-1] + eps, edges[1:] - eps]
+    cand_i = [np.arange(grid.n_s), np.arange(grid.n_s)]
+    vs = path.s[1:-1]
+    vi = np.floor((vs - grid.s0) / grid.ds).astype(int)
+    keep = (vi >= 0) & (vi < grid.n_s)
+    for sign in (-1.0, 1.0):
+        cand_s.append(vs[keep] + sign * eps)
+        cand_i.append(vi[keep])
+    cs = np.concatenate(cand_s)
+    ci = np.concatenate(cand_i)
+    r_trans = np.zeros((grid.n_s, grid.n_l))
+    dtheta = np.zeros(grid.n_s)
+    dh = np.abs(np.angle(np.exp(1j * (path.heading(cs) - hd[ci]))))
+    np.maximum.at(dtheta, ci, dh)
+    for e in range(2):
+        p = path.position(cs[:, None], l_edges[e][None, :])        # (C, n_l, 2)
+        d = np.hypot(p[..., 0] - pos[ci, :, 0], p[..., 1] - pos[ci, :, 1])
+        np.maximum.at(r_trans, ci, d)
+    return pos[..., 0].copy(), pos[..., 1].copy(), hd, r_trans, dtheta
+
+
+@dataclass(frozen=True, eq=False)
+class OccupancyTables:
+    """Occupancy of each lane of interest by the ego, per route grid cell.
+
+    Rows are stored per lane over the window of s-cells where the lane can be touched; level p
+    of LO/HI/PRES holds the union over 2**p consecutive cells (a sparse table for range queries).
+
+    Attributes:
+        grid: the route grid.
+        lane_ids: lanes in LaneGraph index order.
+        LO: (P, rows, n_l, n_psi) lowest touched lane arc length [m] (+inf: untouched).
+        HI: (P, rows, n_l, n_psi) highest touched lane arc length [m] (-inf: untouched).
+        PRES: (P, rows, n_l, n_psi) 1 where the ego is certainly in the lane.
+        CERT: (rows, n_l, n_psi) lowest lane arc length the ego certainly covers [m].
+        off: (K,) first row of each lane.
+        i0: (K,) first s-cell of each lane's window.
+        nw: (K,) window length in cells (0: the ego never touches the lane).
+        r_cell: (n_s, n_l, n_psi) inflation radius used per cell [m].
+    """
+
+    grid: RouteGrid
+    lane_ids: tuple[str, ...]
+    LO: np.ndarray
+    HI: np.ndarray
+    PRES: np.ndarray
+    CERT: np.ndarray
+    off: np.ndarray
+    i0: np.ndarray
+    nw: np.ndarray
+    r_cell: np.ndarray
+
+    def _row(self, k: int, i: int) -> int | None:
+        if self.nw[k] == 0 or not (self.i0[k] <= i < self.i0[k] + self.nw[k]):
+            return None
+        return int(self.off[k] + i - self.i0[k])
+
+    def interval(self, k: int, s: float, l: float, psi: float = 0.0) -> tuple[float, float] | None:
+        """Lane-k arc-length interval the ego at (s, l, psi) may touch, or None."""
+        i, j, p = self.grid.cell(s, l, psi)
+        row = self._row(k, i)
+        if row is None or self.LO[0, row, j, p] > self.HI[0, row, j, p]:
+            return None
+        return float(self.LO[0, row, j, p]), float(self.HI[0, row, j, p])
+
+    def present(self, k: int, s: float, l: float, psi: float = 0.0) -> bool:
+        """True when the ego at this pose is certainly in lane k."""
+        i, j, p = self.grid.cell(s, l, psi)
+        row = self._row(k, i)
+        return row is not None and bool(self.PRES[0, row, j, p])
+
+
+def _lane_segments(graph: LaneGraph):
+    seg = {n: [] for n in ("lane", "x", "y", "tx", "ty", "len", "s", "hw")}
+    jv = {n: [] for n in ("lane", "x", "y", "s", "hw")}
+    for k, lane in enumerate(graph.lanes):
+        xy = lane.centre.xy
+        d = np.diff(xy, axis=0)
+        ln = np.hypot(d[:, 0], d[:, 1])
+        t = d / ln[:, None]
+        seg["lane"].append(np.full(len(ln), k))
+        seg["x"].append(xy[:-1, 0])
+        seg["y"].append(xy[:-1, 1])
+        seg["tx"].append(t[:, 0])
+        seg["ty"].append(t[:, 1])
+        seg["len"].append(ln)
+        seg["s"].append(lane.centre.s[:-1])
+        seg["hw"].append(np.full(len(ln), lane.width / 2))
+        if len(ln) > 1:
+            turn = np.abs(np.angle(np.exp(1j * (np.arctan2(t[1:, 1], t[1:, 0]) - np.arctan2(t[:-1, 1], t[:-1, 0])))))
+            sel = np.nonzero(turn > 1e-6)[0] + 1
+            jv["lane"].append(np.full(len(sel), k))
+            jv["x"].append(xy[sel, 0])
+            jv["y"].append(xy[sel, 1])
+            jv["s"].append(lane.centre.s[sel])
+            jv["hw"].append(np.full(len(sel), lane.width / 2))
+    out_seg = {k: np.concatenate(v) if v else np.zeros(0) for k, v in seg.items()}
+    out_jv = {k: np.concatenate(v) if v else np.zeros(0) for k, v in jv.items()}
+    out_seg["lane"] = out_seg["lane"].astype(np.int64)
+    out_jv["lane"] = out_jv["lane"].astype(np.int64)
+    return out_seg, out_jv
+
+
+def build_occupancy_tables(route: Route, graph: LaneGraph, grid: RouteGrid, limits: EgoLimits,
+                           *, max_cells_per_query: int = 16, presence_margin: float = 0.1) -> OccupancyTables:
+    """Tabulate the occupancy of every lane of ``graph`` by the ego over ``grid``."""
+    cell, cx, cy, hd, r_trans = cell_pieces(route, grid)
+    hl, hw = limits.length / 2, limits.width / 2
+    rho = float(np.hypot(hl, hw))
+    psi_half = grid.psi_max / grid.n_psi
+    r_piece = r_trans[:, :, None] + 2 * rho * np.sin(psi_half / 2) + np.zeros(grid.n_psi)[None, None, :]
+    seg, jv = _lane_segments(graph)
+    nk = len(graph)
+    shape = (nk, len(cell), grid.n_l, grid.n_psi)
+    plo = np.full(shape, np.inf, dtype=np.float32)
+    phi = np.full(shape, -np.inf, dtype=np.float32)
+    ppres = np.zeros(shape, dtype=np.uint8)
+    pcert = np.full(shape, np.inf, dtype=np.float32)
+    K.occupancy_base_kernel(cx, cy, hd, r_piece, r_trans, grid.psi_centres(), hl, hw,
+                            seg["lane"], seg["x"], seg["y"], seg["tx"], seg["ty"], seg["len"],
+                            seg["s"], seg["hw"], jv["lane"], jv["x"], jv["y"], jv["s"], jv["hw"],
+                            presence_margin, plo, phi, ppres, pcert)
+    # a cell is the union of its pieces: touched where any piece is, present and certainly
+    # covering only what every piece is / covers
+    cshape = (nk, grid.n_s, grid.n_l, grid.n_psi)
+    lo = np.full(cshape, np.inf, dtype=np.float32)
+    hi = np.full(cshape, -np.inf, dtype=np.float32)
+    pres = np.ones(cshape, dtype=np.uint8)
+    cert = np.full(cshape, -np.inf, dtype=np.float32)
+    np.minimum.at(lo, (slice(None), cell), plo)
+    np.maximum.at(hi, (slice(None), cell), phi)
+    np.minimum.at(pres, (slice(None), cell), ppres)
+    np.maximum.at(cert, (slice(None), cell), pcert)
+    cert[np.isneginf(cert)] = np.inf
+    r_cell = np.zeros((grid.n_s, grid.n_l, grid.n_psi))
+    np.maximum.at(r_cell, cell, r_piece)
+    levels = max(1, int(np.ceil(np.log2(max_cells_per_query))))
+    off = np.zeros(nk, dtype=np.int64)
+    i0 = np.zeros(nk, dtype=np.int64)
+    nw = np.zeros(nk, dtype=np.int64)
+    rows: dict[int, tuple] = {}
+    row = 0
+    for k in range(nk):
+        touched = np.nonzero((lo[k] <= hi[k]).any(axis=(1, 2)))[0]
+        off[k] = row
+        if touched.size == 0:
+            continue
+        a, b = int(touched[0]), int(touched[-1]) + 1
+        i0[k], nw[k] = a, b - a
+        rows[k] = (lo[k, a:b], hi[k, a:b], pres[k, a:b], cert[k, a:b])
+        row += b - a
+    total = max(row, 1)
+    LO = np.full((levels, total, grid.n_l, grid.n_psi), np.inf, dtype=np.float32)
+    HI = np.full((levels, total, grid.n_l, grid.n_psi), -np.inf, dtype=np.float32)
+    PRES = np.zeros((levels, total, grid.n_l, grid.n_psi), dtype=np.uint8)
+    CERT = np.full((total, grid.n_l, grid.n_psi), np.inf, dtype=np.float32)
+    for k in range(nk):
+        if nw[k] == 0:
+            continue
+        a, n = int(off[k]), int(nw[k])
+        LO[0, a:a + n], HI[0, a:a + n], PRES[0, a:a + n], CERT[a:a + n] = rows[k]
+        for p in range(1, levels):
+            h = 1 << (p - 1)
+            for arr, op, pad in ((LO, np.minimum, np.inf), (HI, np.maximum, -np.inf), (PRES, np.minimum, 0)):
+                prev = arr[p - 1, a:a + n]
+                shifted = np.full_like(prev, pad)
+                shifted[:n - h] = prev[h:] if n > h else shifted[:0]
+                arr[p, a:a + n] = op(prev, shifted)
+    for arr in (LO, HI, PRES, CERT, off, i0, nw, r_cell):
+        arr.setflags(write=False)
+    return OccupancyTables(grid=grid, lane_ids=graph.lane_ids, LO=LO, HI=HI, PRES=PRES, CERT=CERT,
+                           off=off, i0=i0, nw=nw, r_cell=r_cell)
+
+
+def footprint_polygon(route: Route, s: float, l: float, psi: float, limits: EgoLimits):
+    """The ego footprint (shapely Polygon) at Frenet pose (s, l, psi)."""
+    from shapely.geometry import Polygon
+
+    x, y = route.path.position(s, l)
+    h = float(route.path.heading(s)) + psi
+    c, sn = np.cos(h), np.sin(h)
+    hl, hw = limits.length / 2, limits.width / 2
+    pts = [(x + a * hl * c - b * hw * sn, y + a * hl * sn + b * hw * c)
+           for a, b in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+    return Polygon(pts)
+
+
+def lane_polygon(lane):
+    """The lane region: its centreline buffered by half its width, flat caps, round joins."""
+    from shapely.geometry import LineString
+
+    return LineString(lane.centre.xy).buffer(lane.width / 2, cap_style="flat", join_style="round")
+
+
+def reference_interval(route: Route, lane, s: float, l: float, psi: float,
+                       limits: EgoLimits, spacing: float = 0.02) -> tuple[float, float] | None:
+    """Exact (shapely) lane arc-length extent of footprint ∩ lane region at one pose, or None.
+
+    Arc lengths are those of the nearest centreline point of the intersection's boundary,
+    densified to ``spacing`` metres (the extremes of that projection lie on the boundary).
+    """
+    import shapely
+    from shapely.geometry import LineString, Point
+
+    inter = footprint_polygon(route, s, l, psi, limits).intersection(lane_polygon(lane))
+    if inter.is_empty or inter.area < 1e-9:
+        return None
+    line = LineString(lane.centre.xy)
+    pts = shapely.get_coordinates(shapely.segmentize(inter.boundary, spacing))
+    sig = np.array([line.project(Point(p)) for p in pts])
+    return float(sig.min()), float(sig.max())

@@ -1,0 +1,230 @@
+"""The invariant safe set Ω (paper §V-B) and the route's cross-section.
+
+Ω: the ego's footprint lies entirely inside one lane of its own direction (a route lane or a
+same-direction neighbour to its left), outside every junction-internal lane and junction
+area; it has no lateral motion; braking at its limit it stops inside such a lane (the stopping
+path never enters a junction); and it keeps a safe distance behind its observed leader in that
+lane, both braking to a stop (the leader at the ODD's d_max, from its predicted speed).
+The known policy that keeps the ego in Ω is that full stop in the lane: stopped in its own lane
+and out of junctions, only a follower in that lane can reach it, and a follower brakes.
+Stopping on the opposite lane or inside a junction is not in Ω.
+
+Tabulated per route grid cell (ψ = 0): ``valid`` (every pose of the cell, footprint grown by
+the cell's inflation plus a margin, is inside one own lane polygon and clear of junctions),
+``run_end`` (end of the contiguous run of valid cells ahead: the stopping path must end before
+it) and ``slot`` (0 route lanes, 1 their left neighbours, ...).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from occsim.game.ego import EgoLimits, EgoState
+from occsim.game.lane_graph import LaneGraph
+from occsim.game.occupancy import RouteGrid, cell_inflation
+from occsim.road.lanes import RoadNetwork
+from occsim.road.route import Route
+
+MAX_BANDS = 4
+
+
+@dataclass(frozen=True, eq=False)
+class CrossSection:
+    """The lanes across the route at each grid s-cell, as lateral bands of the route frame.
+
+    Attributes:
+        n_band: (n_s,) number of bands.
+        centre: (n_s, MAX_BANDS) band centre offset l [m].
+        half: (n_s, MAX_BANDS) band half width [m].
+        own: (n_s, MAX_BANDS) 1 for a lane of the ego's direction, 0 for an opposite lane.
+        lane_ids: (n_s, MAX_BANDS) lane ids ('' where there is none).
+        road_lo: (n_s,) right road edge [m].
+        road_hi: (n_s,) left road edge [m].
+    """
+
+    n_band: np.ndarray
+    centre: np.ndarray
+    half: np.ndarray
+    own: np.ndarray
+    lane_ids: np.ndarray
+    road_lo: np.ndarray
+    road_hi: np.ndarray
+
+    @staticmethod
+    def build(net: RoadNetwork, route: Route, s_centres: np.ndarray) -> "CrossSection":
+        n = len(s_centres)
+        n_band = np.zeros(n, dtype=np.int64)
+        centre = np.zeros((n, MAX_BANDS))
+        half = np.zeros((n, MAX_BANDS))
+        own = np.zeros((n, MAX_BANDS), dtype=np.int8)
+        ids = np.full((n, MAX_BANDS), "", dtype=object)
+        cache: dict[str, list[tuple[str, bool]]] = {}
+        for i, s in enumerate(s_centres):
+            lane_id, _ = route.lane_at(float(np.clip(s, 0.0, route.length)))
+            if lane_id not in cache:
+                cache[lane_id] = _bands_of(net, lane_id)
+            edge = 0.0
+            for b, (lid, is_own) in enumerate(cache[lane_id][:MAX_BANDS]):
+                w = net.lane(lid).width
+                if b == 0:
+                    edge = -w / 2
+                centre[i, b] = edge + w / 2
+                half[i, b] = w / 2
+                own[i, b] = 1 if is_own else 0
+                ids[i, b] = lid
+                edge += w
+                n_band[i] = b + 1
+        road_lo = np.array([centre[i, 0] - half[i, 0] for i in range(n)])
+        road_hi = np.array([centre[i, n_band[i] - 1] + half[i, n_band[i] - 1] for i in range(n)])
+        return CrossSection(n_band=n_band, centre=centre, half=half, own=own, lane_ids=ids,
+                            road_lo=road_lo, road_hi=road_hi)
+
+
+def _bands_of(net: RoadNetwork, lane_id: str) -> list[tuple[str, bool]]:
+    """From the route lane leftwards: own-direction lanes, then the opposite edge's lanes."""
+    out = [(lane_id, True)]
+    lane = net.lane(lane_id)
+    while lane.left_neighbour is not None:
+        lane = net.lane(lane.left_neighbour)
+        out.append((lane.id, True))
+    if lane.opposite is not None and lane.opposite in net.lanes:
+        opp = net.lane(lane.opposite)
+        for lid in reversed(net.edge_lanes[opp.edge_id][:opp.index + 1]):
+            out.append((lid, False))
+    return out
+
+
+def lane_slots(net: RoadNetwork, route: Route, graph: LaneGraph) -> np.ndarray:
+    """Per lane of interest: 0 for a route lane, q for the q-th same-direction neighbour to
+    the left of a route lane, -1 for every other lane (the follower rule and Ω use them)."""
+    slot = np.full(len(graph), -1, dtype=np.int64)
+    for rid in route.lane_ids:
+        lane, q = net.lane(rid), 0
+        while True:
+            if lane.id in graph.lane_ids:
+                k = graph.index(lane.id)
+                slot[k] = q if slot[k] < 0 else min(slot[k], q)
+            if lane.left_neighbour is None:
+                break
+            lane, q = net.lane(lane.left_neighbour), q + 1
+    slot.setflags(write=False)
+    return slot
+
+
+@dataclass(frozen=True, eq=False)
+class SafeSetTable:
+    """Ω over the route grid (ψ = 0).
+
+    Attributes:
+        valid: (n_s, n_l) 1 where a still-standing ego anywhere in the cell is in Ω's lanes.
+        run_end: (n_s, n_l) path arc length where the run of valid cells ahead ends [m].
+        slot: (n_s, n_l) own-lane slot of the cell (-1 where not valid).
+        margin: extra clearance to lane edges and junctions beyond the cell inflation [m].
+    """
+
+    valid: np.ndarray
+    run_end: np.ndarray
+    slot: np.ndarray
+    margin: float
+
+    @staticmethod
+    def build(net: RoadNetwork, route: Route, grid: RouteGrid, cross: CrossSection,
+              limits: EgoLimits, margin: float = 0.3) -> "SafeSetTable":
+        import shapely
+        from shapely.ops import unary_union
+
+        from occsim.game.occupancy import lane_polygon
+
+        cx, cy, hd, r_trans, dtheta = cell_inflation(route, grid, limits)
+        hl, hw = limits.length / 2, limits.width / 2
+        rho = float(np.hypot(hl, hw))
+        grow = r_trans + 2 * rho * np.sin(dtheta[:, None] / 2) + margin   # (n_s, n_l)
+        lc = grid.l_centres()
+        own_lanes: dict[str, int] = {}
+        for i in range(grid.n_s):
+            for b in range(cross.n_band[i]):
+                if cross.own[i, b]:
+                    lid = cross.lane_ids[i, b]
+                    if not net.lane(lid).is_internal:
+                        own_lanes.setdefault(lid, b)
+        # candidate cells: centre inside an own band by at least half the ego width
+        cand = np.zeros((grid.n_s, grid.n_l), dtype=bool)
+        for b in range(MAX_BANDS):
+            inside = (np.abs(lc[None, :] - cross.centre[:, b:b + 1]) <= cross.half[:, b:b + 1] - hw + grid.dl)
+            cand |= inside & (cross.own[:, b:b + 1] == 1) & (b < cross.n_band[:, None])
+        ii, jj = np.nonzero(cand)
+        c, s_ = np.cos(hd[ii]), np.sin(hd[ii])
+        corners = np.stack([np.stack([cx[ii, jj] + a * hl * c - bb * hw * s_,
+                                      cy[ii, jj] + a * hl * s_ + bb * hw * c], axis=-1)
+                            for a, bb in ((1, 1), (-1, 1), (-1, -1), (1, -1))], axis=1)
+        feet = shapely.buffer(shapely.polygons(corners), grow[ii, jj], join_style="mitre")
+        valid = np.zeros((grid.n_s, grid.n_l), dtype=np.uint8)
+        slot = np.full((grid.n_s, grid.n_l), -1, dtype=np.int8)
+        junctions = [shapely.Polygon(p) for p in net.junction_shapes.values()]
+        clear = np.ones(len(ii), dtype=bool)
+        if junctions:
+            clear = ~shapely.intersects(feet, unary_union(junctions))
+        for lid, b in own_lanes.items():
+            poly = lane_polygon(net.lane(lid))
+            shapely.prepare(poly)
+            ok = shapely.within(feet, poly) & clear
+            valid[ii[ok], jj[ok]] = 1
+            slot[ii[ok], jj[ok]] = b
+        run_end = np.zeros((grid.n_s, grid.n_l))
+        upper = grid.s0 + (np.arange(grid.n_s) + 1) * grid.ds
+        for i in range(grid.n_s - 1, -1, -1):
+            if i + 1 < grid.n_s:
+                cont = np.where(valid[i + 1] == 1, run_end[i + 1], upper[i])
+            else:
+                cont = np.full(grid.n_l, upper[i])
+            run_end[i] = np.where(valid[i] == 1, cont, 0.0)
+        for a in (valid, run_end, slot):
+            a.setflags(write=False)
+        return SafeSetTable(valid=valid, run_end=run_end, slot=slot, margin=margin)
+
+
+def inv_safe_state(ego: EgoState, observed, ctx) -> bool:
+    """InvSafeState: is the ego state in Ω given the observed vehicles (a GameContext ``ctx``)."""
+    from occsim.game import _danger_kernels as K
+
+    ok, _ = K.omega_ok(ctx.kernel, ctx.kernel_observed(observed, ego.t), ego.s, ego.l,
+                       ego.v_lon, ego.v_lat, 0.0)
+    return bool(ok)
+
+
+def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> bool:
+    """Slow shapely version of Ω, without table inflation: footprint (and its stopping path)
+    inside one own non-internal lane polygon, clear of junctions, safe gap to leaders."""
+    import shapely
+
+    from occsim.game._danger_kernels import safe_follow_gap
+    from occsim.game.occupancy import footprint_polygon, lane_polygon
+
+    net, route, lim = ctx.net, ctx.route, ctx.limits
+    if abs(ego.v_lat) > ctx.manoeuvres.v_lat_eps:
+        return False
+    stop = ego.s + ego.v_lon ** 2 / (-2 * lim.a_lon_min)
+    feet = [footprint_polygon(route, s, ego.l, 0.0, lim) for s in np.linspace(ego.s, stop, n_path)]
+    juncs = [shapely.Polygon(p) for p in net.junction_shapes.values()]
+    lane = None
+    for lid in ctx.own_lane_ids:
+        poly = lane_polygon(net.lane(lid))
+        if all(poly.contains(f) for f in feet):
+            lane = lid
+            break
+    if lane is None or any(j.intersects(f) for j in juncs for f in feet):
+        return False
+    slot = ctx.slot_of_lane(lane)
+    for q, (s_o, ok) in enumerate(ctx.observed_route_s(observed, ego.t)):
+        k = int(observed.lane[q])
+        if not ok or k < 0 or ctx.lane_slot[k] != slot:
+            continue
+        if s_o + observed.length[q] / 2 <= ego.s - lim.length / 2:
+            continue
+        gap = s_o - observed.length[q] / 2 - (ego.s + lim.length / 2)
+        need = safe_follow_gap(ego.v_lon, float(observed.speed[q]), -lim.a_lon_min, ctx.odd.d_max)
+        if gap < need + ctx.manoeuvres.lead_margin:
+            return False
+    return True

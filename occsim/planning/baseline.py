@@ -1,0 +1,152 @@
+"""The FRS-avoidance baseline (Orzechowski et al. 2018): the same lattice and dynamics, but the
+hidden set is propagated over the horizon with no future observations and the ego footprint
+must stay clear of that whole forward-reachable occupancy at every tick, ending in a fail-safe
+state (in its own lane, braking to a standstill outside junctions, still clear of the FRS)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from occsim.game.ego import EgoState
+from occsim.game.shadows import ShadowArrays
+from occsim.planning import _frs_kernels as K
+from occsim.planning.astar import Node, constant_seeds, search
+from occsim.planning.base import PlannerKind
+from occsim.planning.clearance import TICK_S, EdgeChecker, lane_penalty
+from occsim.planning.context import PlanningContext
+from occsim.planning.lattice import rollout_edge
+from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
+from occsim.planning.plan import Plan
+from occsim.planning.world import WorldView
+
+
+class FrsOccupancy:
+    """The forward-reachable occupancy of every hidden vehicle and adversary at each tick of
+    one search (no observation after the current one), packed per tick for the kernel."""
+
+    def __init__(self, ctx: PlanningContext, view: WorldView, n_ticks: int):
+        self.ctx = ctx
+        self.view = view
+        parts = [self._ahead(threat_shadows(view, ctx, k * TICK_S)) for k in range(n_ticks + 1)]
+        self.n_ticks = n_ticks
+        self.tick_off = np.concatenate([[0], np.cumsum([len(p) for p in parts])]).astype(np.int64)
+        self.lane = np.concatenate([p.lane for p in parts]).astype(np.int64)
+        self.lo = np.concatenate([p.lo for p in parts]).astype(float)
+        self.hi = np.concatenate([p.hi for p in parts]).astype(float)
+        t = ctx.game.tables
+        self._tables = (ctx.game.grid.as_vector(), t.LO, t.HI, t.off.astype(np.int64),
+                        t.i0.astype(np.int64), t.nw.astype(np.int64))
+        self.psi_max = ctx.game.grid.psi_max
+
+    def _ahead(self, sh: ShadowArrays) -> ShadowArrays:
+        """Drop the shadows behind the ego on its own route lanes: vehicles there are its
+        followers, bound by the follower rule to brake for it (DESIGN §1)."""
+        if len(sh) == 0:
+            return sh
+        route, graph = self.ctx.route, self.ctx.graph
+        rear = self.view.ego.s - self.ctx.limits.length / 2
+        keep = np.ones(len(sh), dtype=bool)
+        for m, (k, lo) in enumerate(zip(sh.lane, sh.lo)):
+            lane_id = graph.lane_ids[int(k)]
+            if lane_id in route.lane_ids and route.path_s(lane_id, float(lo)) < rear:
+                keep[m] = False
+        return ShadowArrays(lane=sh.lane[keep], lo=sh.lo[keep], hi=sh.hi[keep], v_hi=sh.v_hi[keep],
+                            open_rear=sh.open_rear[keep])
+
+    def clear(self, s, l, v, vl, ticks) -> bool:
+        """Whether the ego footprints at Frenet poses (s, l) moving at (v, vl) avoid the
+        occupancy of their ticks (arrays of equal length)."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        l = np.atleast_1d(np.asarray(l, dtype=float))
+        v = np.atleast_1d(np.asarray(v, dtype=float))
+        vl = np.atleast_1d(np.asarray(vl, dtype=float))
+        ticks = np.minimum(np.atleast_1d(np.asarray(ticks, dtype=np.int64)), self.n_ticks)
+        psi = np.where((v > 1e-3) | (np.abs(vl) > 1e-3), np.arctan2(vl, np.maximum(v, 1e-3)), 0.0)
+        psi = np.clip(psi, -self.psi_max, self.psi_max)
+        return bool(K.poses_clear(*self._tables, s, l, psi, ticks, self.tick_off, self.lane, self.lo, self.hi))
+
+
+def own_lane_centred(ctx: PlanningContext, st: EgoState) -> bool:
+    lane_id, _ = ctx.route.lane_at(st.s)
+    lane = ctx.net.lane(lane_id)
+    return abs(st.l) <= (lane.width - ctx.limits.width) / 2 and abs(st.v_lat) < 1e-6
+
+
+class BaselinePlanner(ModeMachinePlanner):
+    kind = PlannerKind.BASELINE
+
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 1500, time_budget_ms: float = 40.0):
+        super().__init__(ctx)
+        self.max_expansions = max_expansions
+        self.time_budget_ms = time_budget_ms
+
+    def _braking_clear(self, frs: FrsOccupancy, st: EgoState, tick: int) -> tuple[bool, float]:
+        """Full braking straight on from ``st`` stays clear of the FRS; also the stop point."""
+        a = self.ctx.limits.a_lon_min
+        t_stop = st.v_lon / -a
+        n = int(math.ceil(t_stop / TICK_S - 1e-9))
+        tt = np.minimum(TICK_S * np.arange(1, n + 1), t_stop)
+        s = st.s + st.v_lon * tt + 0.5 * a * tt * tt
+        ok = frs.clear(s, np.full(n, st.l), np.maximum(st.v_lon + a * tt, 0.0), np.zeros(n),
+                       tick + np.arange(1, n + 1)) if n else True
+        return ok, st.s + st.v_lon * t_stop / 2
+
+    def _fail_safe(self, frs: FrsOccupancy, st: EgoState, tick: int) -> bool:
+        """Full braking in the ego's own lane from ``st`` stays clear of the FRS and stops
+        outside any junction."""
+        ctx = self.ctx
+        if not own_lane_centred(ctx, st):
+            return False
+        ok, s_stop = self._braking_clear(frs, st, tick)
+        if not ok:
+            return False
+        for edge_s in (s_stop - ctx.limits.length / 2, s_stop, s_stop + ctx.limits.length / 2):
+            lane_id, _ = ctx.route.lane_at(edge_s)
+            if ctx.net.lane(lane_id).is_internal:
+                return False
+        return True
+
+    def verify(self, view: WorldView, nxt: EgoState) -> bool:
+        """The next tick and full braking from it stay clear of the latest FRS."""
+        frs = FrsOccupancy(self.ctx, view, self._n_ticks(1))
+        if not frs.clear(nxt.s, nxt.l, nxt.v_lon, nxt.v_lat, 1):
+            return False
+        return self._braking_clear(frs, nxt, 1)[0]
+
+    def _n_ticks(self, steps: int) -> int:
+        brake = int(math.ceil(self.ctx.game.v_cap / -self.ctx.limits.a_lon_min / TICK_S)) + 1
+        return int(round(steps * self.ctx.lattice.step_s / TICK_S)) + brake
+
+    def play_open_loop(self, view: WorldView) -> Plan | None:
+        ctx = self.ctx
+        dt = ctx.lattice.step_s
+        n_steps = ctx.lattice.horizon_steps
+        frs = FrsOccupancy(ctx, view, self._n_ticks(n_steps))
+        edges = EdgeChecker(ctx, view)
+        per_edge = int(round(dt / TICK_S))
+
+        def accept(parent: Node, child: EgoState, action) -> tuple[bool, object]:
+            if not edges.clear(parent.state, action, child):
+                return False, None
+            base = parent.k * per_edge
+            pts = rollout_edge(parent.state, action[0], action[1], dt, TICK_S)
+            if not frs.clear(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3], base + np.arange(1, len(pts) + 1)):
+                return False, None
+            tick = (parent.k + 1) * per_edge
+            if parent.k + 1 == n_steps:
+                return self._fail_safe(frs, child, tick), None
+            # every node must keep a braking escape; without it no continuation is fail-safe
+            return self._braking_clear(frs, child, tick)[0], None
+
+        res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
+                     lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
+                     time_budget_ms=self.time_budget_ms,
+                     seeds=constant_seeds(ctx.lattice, self._previous_actions(view)))
+        self.last_info = {"nodes_expanded": res.expanded, "nodes_generated": res.generated,
+                          "search_ms": res.elapsed_ms, "plan_complete": res.complete}
+        if not res.complete:
+            return None  # without a fail-safe ending a partial plan is not a baseline plan
+        return Plan(states=tuple(n.state for n in res.nodes),
+                    actions=np.array([n.action for n in res.nodes[1:]], dtype=float), step_s=dt, complete=True)

@@ -1,0 +1,104 @@
+"""Per-scenario data every planner shares, computed once per episode."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from occsim.game.closed_loop import GameContext
+from occsim.game.ego import EgoLimits
+from occsim.game.hidden import VisibleIntervals
+from occsim.game.lane_graph import LaneGraph
+from occsim.game.observed import Observed
+from occsim.game.odd import ODD
+from occsim.perception.occluders import Occluders
+from occsim.perception.terrain import Terrain
+from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility
+from occsim.planning.lattice import LatticeSpec, edge_actions
+from occsim.road.lanes import RoadNetwork
+from occsim.road.route import Route
+
+#: Spacing of the lane samples used for *predicted* fields of view [m]: planning-only, the
+#: tracker and every safety verification use the scenario's real sensor samples.
+PREDICTION_SPACING_M = 1.0
+
+
+@dataclass(frozen=True, eq=False)
+class PlanningContext:
+    """Attributes:
+        net, route, graph: the road, the ego route and the lanes of interest.
+        game: the closed-loop game's precomputed context.
+        odd, limits: hidden vehicles' ODD and the ego's limits.
+        lattice: lattice parameters.  actions: (M, 2) edge accelerations [m/s^2].
+        statics: static occluders.  terrain: road surface (None when flat).
+        samples: lane samples for predicted fields of view.  sample_lane: their graph index.
+        sensor_height, sensor_range: [m].
+        limit_starts, limit_values: speed limit along the route path as steps [m], [m/s].
+        l_lo, l_hi: (n,) drivable band of the footprint centre per route grid cell [m].
+        grid_s0, grid_ds: route grid origin and step [m].
+    """
+
+    net: RoadNetwork
+    route: Route
+    graph: LaneGraph
+    game: GameContext
+    odd: ODD
+    limits: EgoLimits
+    lattice: LatticeSpec
+    actions: np.ndarray
+    statics: Occluders
+    terrain: Terrain | None
+    samples: LaneSamples
+    sample_lane: np.ndarray
+    sensor_height: float
+    sensor_range: float
+    limit_starts: np.ndarray
+    limit_values: np.ndarray
+    l_lo: np.ndarray
+    l_hi: np.ndarray
+    grid_s0: float
+    grid_ds: float
+
+    @staticmethod
+    def build(net: RoadNetwork, route: Route, graph: LaneGraph, *, odd: ODD, limits: EgoLimits,
+              horizon_steps: int, step_s: float, statics: Occluders, terrain: Terrain | None,
+              sensor_height: float, sensor_range: float, game: GameContext | None = None) -> "PlanningContext":
+        """``game`` may be passed in when a GameContext for the same network, route, lanes,
+        ODD and limits was already built (it takes seconds; batches reuse it)."""
+        game = game if game is not None else GameContext.build(net, route, graph, odd=odd, limits=limits)
+        lattice = LatticeSpec(step_s=step_s, horizon_steps=horizon_steps)
+        samples = LaneSamples.from_network(net, graph.lane_ids, PREDICTION_SPACING_M)
+        sample_lane = np.repeat(np.arange(len(graph)), np.diff(samples.offsets))
+        limit_values = np.array([net.lane(l).speed_limit for l in route.lane_ids])
+        cross = game.cross
+        half_w = limits.width / 2
+        return PlanningContext(
+            net=net, route=route, graph=graph, game=game, odd=odd, limits=limits, lattice=lattice,
+            actions=edge_actions(lattice, limits), statics=statics, terrain=terrain, samples=samples,
+            sample_lane=sample_lane, sensor_height=sensor_height, sensor_range=sensor_range,
+            limit_starts=np.asarray(route.lane_start_s), limit_values=limit_values,
+            l_lo=cross.road_lo + half_w, l_hi=cross.road_hi - half_w,
+            grid_s0=float(game.grid.s0), grid_ds=float(game.grid.ds))
+
+    def speed_limit(self, s: float) -> float:
+        k = int(np.clip(np.searchsorted(self.limit_starts, s, side="right") - 1, 0, len(self.limit_values) - 1))
+        return float(self.limit_values[k])
+
+    def lateral_band(self, s: float) -> tuple[float, float]:
+        i = int(np.clip((s - self.grid_s0) / self.grid_ds, 0, len(self.l_lo) - 1))
+        return float(self.l_lo[i]), float(self.l_hi[i])
+
+    def predicted_cleared(self, s: float, l: float, tau: float, obstacles: Observed,
+                          extra_boxes: np.ndarray | None = None) -> VisibleIntervals:
+        """What the ego would see (and know to be free) from Frenet pose (s, l) ``tau`` [s]
+        from now, with the observed vehicles at their predicted positions."""
+        xy = self.route.path.position(s, l)
+        z = float(self.route.path.elevation(s))
+        sensor = Sensor(x=float(xy[0]), y=float(xy[1]), z=z, height=self.sensor_height, range=self.sensor_range)
+        occ = self.statics
+        if len(obstacles):
+            p = obstacles.predict(tau)
+            occ = occ.with_vehicles(p.x, p.y, p.yaw, p.length, p.width)
+        vis = lane_visibility(sensor, occ, self.samples, self.terrain, self.odd.h_min)
+        return VisibleIntervals.from_mask(self.sample_lane, self.samples.s, vis.visible | vis.occupied, len(self.graph))

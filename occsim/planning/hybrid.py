@@ -1,0 +1,82 @@
+"""The hybrid-game planner (paper §IV-V): lattice A* whose every node predicts the field of
+view it will have, updates its own copy of the hidden set with it, and survives only if the
+Theorem 1 check (PlanSafe) holds at the next waypoint."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from occsim.game.closed_loop import plan_safe
+from occsim.game.ego import EgoState
+from occsim.game.hidden import HiddenSet
+from occsim.planning.astar import Node, constant_seeds, search
+from occsim.planning.base import PlannerKind
+from occsim.planning.clearance import EdgeChecker, lane_penalty
+from occsim.planning.context import PlanningContext
+from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
+from occsim.planning.plan import Plan
+from occsim.planning.world import WorldView, adversary_shadows, merge_shadows
+
+
+class _NodeSets:
+    """A node's hidden set before (``prior``) and after (``posterior``, computed on first
+    expansion) the observation predicted at its pose."""
+
+    __slots__ = ("prior", "posterior")
+
+    def __init__(self, prior: HiddenSet, posterior: HiddenSet | None = None):
+        self.prior = prior
+        self.posterior = posterior
+
+
+class HybridPlanner(ModeMachinePlanner):
+    kind = PlannerKind.HYBRID
+
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, time_budget_ms: float = 40.0):
+        super().__init__(ctx)
+        self.max_expansions = max_expansions
+        self.time_budget_ms = time_budget_ms
+
+    def verify(self, view: WorldView, nxt: EgoState) -> bool:
+        tau = nxt.t - view.t
+        return plan_safe(nxt, threat_shadows(view, self.ctx, tau), view.obstacles, self.ctx.game)
+
+    def play_open_loop(self, view: WorldView) -> Plan | None:
+        ctx = self.ctx
+        t0 = view.t
+        dt = ctx.lattice.step_s
+        edges = EdgeChecker(ctx, view)
+        adv_cache: dict[int, object] = {}
+
+        def adversaries_at(k: int):
+            if k not in adv_cache:
+                adv_cache[k] = adversary_shadows(view.adversaries, k * dt, ctx.odd, ctx.game.lane_vmax)
+            return adv_cache[k]
+
+        def accept(parent: Node, child: EgoState, action) -> tuple[bool, object]:
+            if not edges.clear(parent.state, action, child):
+                return False, None
+            sets: _NodeSets = parent.payload
+            if sets.posterior is None:
+                if parent.k == 0:
+                    sets.posterior = sets.prior
+                else:
+                    cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, parent.state.t - t0, view.obstacles)
+                    sets.posterior = sets.prior.observe(cleared)
+            prior = sets.posterior.propagate(dt)
+            shadows = merge_shadows(prior.as_arrays(), adversaries_at(parent.k + 1))
+            if not plan_safe(child, shadows, view.obstacles, ctx.game):
+                return False, None
+            return True, _NodeSets(prior)
+
+        res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
+                     lambda st, a: lane_penalty(ctx, st, a), root_payload=_NodeSets(view.hidden),
+                     max_expansions=self.max_expansions, time_budget_ms=self.time_budget_ms,
+                     seeds=constant_seeds(ctx.lattice, self._previous_actions(view)))
+        self.last_info = {"nodes_expanded": res.expanded, "nodes_generated": res.generated,
+                          "search_ms": res.elapsed_ms, "plan_complete": res.complete}
+        if not res.nodes:
+            return None
+        return Plan(states=tuple(n.state for n in res.nodes),
+                    actions=np.array([n.action for n in res.nodes[1:]], dtype=float), step_s=dt,
+                    complete=res.complete)

@@ -1,0 +1,92 @@
+"""The spatio-temporal lattice in the route's Frenet frame (DESIGN §1, Dynamics).
+
+An edge holds (a_lon, a_lat) constant for one planning step. With a_lon on a 2 m/s^2 grid,
+a_lat on a 2 m/s^2 grid and a 0.5 s step, a node whose speeds sit on the 1 m/s grid moves to
+positions on the 0.25 m grid, which is the lattice resolution of the paper; nodes are keyed by
+their state rounded to that grid for duplicate pruning.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from occsim.game.ego import EgoLimits, EgoState
+
+
+@dataclass(frozen=True)
+class LatticeSpec:
+    """Attributes:
+        step_s: planning step [s].
+        horizon_steps: number of steps in a plan.
+        a_lon: longitudinal accelerations of the edges [m/s^2].
+        a_lat: lateral accelerations of the edges [m/s^2].
+        v_lat_max: largest lateral speed [m/s].
+        resolution_s: longitudinal lattice resolution [m].
+        resolution_l: lateral lattice resolution [m].
+        resolution_v: speed resolution of the duplicate key [m/s].
+    """
+
+    step_s: float = 0.5
+    horizon_steps: int = 10
+    a_lon: tuple[float, ...] = (-8.0, -6.0, -4.0, -2.0, 0.0, 2.0, 4.0)
+    a_lat: tuple[float, ...] = (-4.0, -2.0, 0.0, 2.0, 4.0)
+    v_lat_max: float = 2.0
+    resolution_s: float = 0.25
+    resolution_l: float = 0.25
+    resolution_v: float = 0.5
+
+
+def edge_actions(spec: LatticeSpec, limits: EgoLimits) -> np.ndarray:
+    """(M, 2) admissible (a_lon, a_lat) pairs: inside the box limits and the friction circle."""
+    acts = [(al, at) for al in spec.a_lon for at in spec.a_lat
+            if limits.a_lon_min - 1e-9 <= al <= limits.a_lon_max + 1e-9 and al * al + at * at <= limits.a_total ** 2 + 1e-9]
+    return np.array(acts, dtype=float)
+
+
+def expand(state: EgoState, actions: np.ndarray, dt: float, v_cap: float) -> np.ndarray:
+    """States after ``dt`` for every action: (M, 5) columns s, l, v_lon, v_lat, feasible flag.
+
+    The longitudinal speed may not leave [0, v_cap] within the step (a lattice edge is exact
+    kinematics, so an edge that would need clipping is infeasible rather than bent), except
+    that braking to a standstill mid-step is allowed and stops there.
+    """
+    a_lon, a_lat = actions[:, 0], actions[:, 1]
+    v0 = state.v_lon
+    v1 = v0 + a_lon * dt
+    ds = v0 * dt + 0.5 * a_lon * dt * dt
+    stop = v1 < 0
+    # braking to a stop inside the step: it stands still for the rest of it
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ds = np.where(stop, np.where(a_lon < 0, v0 * v0 / (-2 * a_lon), 0.0), ds)
+    v1 = np.where(stop, 0.0, v1)
+    feasible = v1 <= v_cap + 1e-9
+    vl1 = state.v_lat + a_lat * dt
+    dl = state.v_lat * dt + 0.5 * a_lat * dt * dt
+    out = np.empty((len(actions), 5))
+    out[:, 0] = state.s + ds
+    out[:, 1] = state.l + dl
+    out[:, 2] = v1
+    out[:, 3] = vl1
+    out[:, 4] = feasible
+    return out
+
+
+def rollout_edge(state: EgoState, a_lon: float, a_lat: float, dt: float, tick: float) -> np.ndarray:
+    """Intermediate states of one edge every ``tick`` seconds (excluding the start):
+    (K, 4) s, l, v_lon, v_lat. The mode machine drives these exactly at the 0.1 s tick."""
+    n = int(round(dt / tick))
+    ts = tick * np.arange(1, n + 1)
+    tt = np.minimum(ts, state.v_lon / -a_lon) if a_lon < 0 else ts
+    out = np.empty((n, 4))
+    out[:, 0] = state.s + state.v_lon * tt + 0.5 * a_lon * tt * tt
+    out[:, 1] = state.l + state.v_lat * ts + 0.5 * a_lat * ts * ts
+    out[:, 2] = np.maximum(state.v_lon + a_lon * tt, 0.0)
+    out[:, 3] = state.v_lat + a_lat * ts
+    return out
+
+
+def node_key(k: int, s: float, l: float, v_lon: float, v_lat: float, spec: LatticeSpec) -> tuple:
+    return (k, int(round(s / spec.resolution_s)), int(round(l / spec.resolution_l)),
+            int(round(v_lon / spec.resolution_v)), int(round(v_lat / spec.resolution_v)))

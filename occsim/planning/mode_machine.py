@@ -1,0 +1,90 @@
+"""Algorithm 1 of the paper: OpenLoop replans every planning step and verifies the next
+waypoint with the latest observation; a failed verification switches to ClosedLoop, which
+plays the evasive manoeuvre until the ego is in the invariant safe set Ω."""
+
+from __future__ import annotations
+
+import abc
+
+import numpy as np
+
+from occsim.game.closed_loop import closed_loop_verdicts
+from occsim.game.danger import Pursuer
+from occsim.game.ego import EgoState
+from occsim.game.safe_set import inv_safe_state
+from occsim.game.shadows import ShadowArrays
+from occsim.planning.base import Decision, Mode, Observation, Planner
+from occsim.planning.context import PlanningContext
+from occsim.planning.plan import Plan, follow, remaining_actions
+from occsim.planning.world import WorldView, adversary_shadows, merge_shadows
+
+
+def threat_shadows(view: WorldView, ctx: PlanningContext, tau: float) -> ShadowArrays:
+    """Hidden set ``tau`` [s] ahead with no further observation, plus every adversary's reach."""
+    hidden = view.hidden.propagate(tau) if tau > 0 else view.hidden
+    return merge_shadows(hidden.as_arrays(), adversary_shadows(view.adversaries, tau, ctx.odd, ctx.game.lane_vmax))
+
+
+def nearest_adversary(view: WorldView) -> Pursuer | None:
+    if not view.adversaries:
+        return None
+    return view.adversaries[0]
+
+
+class ModeMachinePlanner(Planner):
+    """Shared OpenLoop/ClosedLoop logic; subclasses provide the open-loop search and the
+    verification of a next state."""
+
+    def __init__(self, ctx: PlanningContext):
+        super().__init__(ctx.limits)
+        self.ctx = ctx
+        self.mode = Mode.OPEN_LOOP
+        self.plan: Plan | None = None
+        self.t_replan = -np.inf
+        self.last_info: dict = {}
+
+    def _previous_actions(self, view: WorldView) -> list[tuple[float, float]] | None:
+        return remaining_actions(self.plan, view.t)
+
+    @abc.abstractmethod
+    def play_open_loop(self, view: WorldView) -> Plan | None:
+        """A new plan from the current state, or None when the search finds none."""
+
+    @abc.abstractmethod
+    def verify(self, view: WorldView, nxt: EgoState) -> bool:
+        """Whether moving to ``nxt`` (one tick ahead) keeps the planner's safety guarantee."""
+
+    def _closed_loop(self, view: WorldView, dt: float) -> tuple[EgoState, float, float, bool]:
+        ctx = self.ctx
+        shadows = threat_shadows(view, ctx, 0.0)
+        verdict = closed_loop_verdicts(view.ego, nearest_adversary(view), shadows, view.obstacles, ctx.game)
+        m = verdict.manoeuvre
+        s, l, v, vl = m.states(view.ego, np.array([dt]))
+        nxt = EgoState(s=float(s[0]), l=float(l[0]), v_lon=float(v[0]), v_lat=float(vl[0]), t=view.ego.t + dt)
+        a_lon = (nxt.v_lon - view.ego.v_lon) / dt
+        a_lat = (nxt.v_lat - view.ego.v_lat) / dt
+        return nxt, a_lon, a_lat, verdict.safe
+
+    def tick(self, obs: Observation, dt: float) -> Decision:
+        view: WorldView = obs.world
+        info: dict = {}
+        if self.mode is Mode.OPEN_LOOP:
+            if view.t >= self.t_replan - 1e-9 or self.plan is None:
+                new = self.play_open_loop(view)
+                info.update(self.last_info)
+                if new is not None and len(new) > 0:
+                    self.plan = new
+                self.t_replan = view.t + self.ctx.lattice.step_s
+            step = follow(self.plan, view.ego, dt, self.ctx.speed_limit(view.ego.s)) if self.plan else None
+            if step is not None and self.verify(view, step[0]):
+                nxt, a_lon, a_lat = step
+                return Decision(next_state=nxt, a_lon=a_lon, a_lat=a_lat, mode=Mode.OPEN_LOOP,
+                                plan=self.plan.waypoints(), info=info)
+            self.mode = Mode.CLOSED_LOOP
+            self.plan = None
+        nxt, a_lon, a_lat, safe = self._closed_loop(view, dt)
+        info["closed_loop_safe"] = safe
+        if inv_safe_state(nxt, view.obstacles, self.ctx.game):
+            self.mode = Mode.OPEN_LOOP
+            self.t_replan = -np.inf
+        return Decision(next_state=nxt, a_lon=a_lon, a_lat=a_lat, mode=Mode.CLOSED_LOOP, info=info)

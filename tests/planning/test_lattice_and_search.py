@@ -1,0 +1,117 @@
+"""Lattice kinematics, A* optimality and plan following, on synthetic problems."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from occsim.game.ego import EgoLimits, EgoState
+from occsim.planning.astar import constant_seeds, max_progress, search
+from occsim.planning.base import integrate
+from occsim.planning.lattice import LatticeSpec, edge_actions, expand, rollout_edge
+from occsim.planning.plan import Plan, follow
+
+
+def test_edge_actions_respect_the_box_and_the_friction_circle():
+    acts = edge_actions(LatticeSpec(), EgoLimits())
+    assert len(acts) > 20
+    assert np.all(acts[:, 0] >= -8) and np.all(acts[:, 0] <= 4)
+    assert np.all(np.hypot(acts[:, 0], acts[:, 1]) <= 8 + 1e-9)
+    assert not any(np.allclose(a, [-8, 2]) for a in acts)
+
+
+def test_edges_stay_on_the_quarter_metre_lattice_from_lattice_speeds():
+    spec = LatticeSpec()
+    st = EgoState(s=10.0, l=0.0, v_lon=12.0, v_lat=0.0)
+    out = expand(st, edge_actions(spec, EgoLimits()), spec.step_s, v_cap=20.0)
+    ok = out[:, 4] > 0
+    np.testing.assert_allclose(np.mod(out[ok, 0] * 4, 1.0), 0.0, atol=1e-9)
+    np.testing.assert_allclose(np.mod(out[ok, 1] * 4, 1.0), 0.0, atol=1e-9)
+
+
+def test_braking_to_a_stop_within_an_edge_stops_there():
+    st = EgoState(s=0.0, l=0.0, v_lon=2.0)
+    out = expand(st, np.array([[-8.0, 0.0]]), 0.5, v_cap=20.0)
+    assert out[0, 0] == pytest.approx(0.25) and out[0, 2] == 0.0
+    pts = rollout_edge(st, -8.0, 0.0, 0.5, 0.1)
+    assert pts[-1, 0] == pytest.approx(0.25) and np.all(np.diff(pts[:, 0]) >= -1e-12)
+    assert integrate(st, -8.0, 0.0, 0.5).s == pytest.approx(0.25)
+
+
+def test_rollout_edge_ends_where_the_edge_ends():
+    st = EgoState(s=3.0, l=0.5, v_lon=10.0, v_lat=1.0)
+    for a_lon, a_lat in [(4.0, -2.0), (-6.0, 2.0), (0.0, 0.0)]:
+        end = expand(st, np.array([[a_lon, a_lat]]), 0.5, v_cap=30.0)[0]
+        pts = rollout_edge(st, a_lon, a_lat, 0.5, 0.1)
+        np.testing.assert_allclose(pts[-1], end[:4], atol=1e-12)
+
+
+def _brute_force_best(root, spec, actions, cap, ok):
+    best = np.inf
+    for seq in itertools.product(range(len(actions)), repeat=spec.horizon_steps):
+        st, cost, fine = root, 0.0, True
+        for i in seq:
+            row = expand(st, actions[i:i + 1], spec.step_s, cap)[0]
+            if not row[4]:
+                fine = False
+                break
+            nxt = EgoState(s=row[0], l=row[1], v_lon=row[2], v_lat=row[3], t=st.t + spec.step_s)
+            if not ok(nxt):
+                fine = False
+                break
+            cost += cap * spec.step_s - (nxt.s - st.s)
+            st = nxt
+        if fine:
+            best = min(best, cost)
+    return best
+
+
+def test_astar_finds_the_brute_force_optimum_under_a_wall():
+    # a wall at s = 30 that the ego may not pass before t = 1.5 s; no lateral motion
+    spec = LatticeSpec(horizon_steps=4, a_lat=(0.0,))
+    actions = edge_actions(spec, EgoLimits())
+    root = EgoState(s=0.0, l=0.0, v_lon=10.0)
+    ok = lambda st: not (st.s > 30.0 and st.t < 1.5 + 1e-9) and st.s <= 40.0
+    res = search(root, spec, actions, lambda s: 20.0, 4.0, lambda p, c, a: (ok(c), None),
+                 lambda st, a: 0.0, max_expansions=100000, time_budget_ms=1e6)
+    assert res.complete
+    cost = sum(20.0 * 0.5 - (b.state.s - a.state.s) for a, b in zip(res.nodes, res.nodes[1:]))
+    assert cost == pytest.approx(_brute_force_best(root, spec, actions, 20.0, ok))
+    assert all(ok(n.state) for n in res.nodes[1:])
+
+
+def test_a_seed_plan_is_returned_when_the_search_has_no_budget():
+    spec = LatticeSpec(horizon_steps=5)
+    actions = edge_actions(spec, EgoLimits())
+    root = EgoState(s=0.0, l=0.0, v_lon=10.0)
+    res = search(root, spec, actions, lambda s: 20.0, 4.0, lambda p, c, a: (True, None), lambda st, a: 0.0,
+                 max_expansions=0, time_budget_ms=1e6, seeds=constant_seeds(spec))
+    assert res.complete and len(res.nodes) == 6
+    assert all(n.action == (4.0, 0.0) for n in res.nodes[1:])   # the cheapest constant seed
+
+
+def test_max_progress_is_an_upper_bound_of_reachable_distance():
+    for v0 in (0.0, 5.0, 19.0, 20.0):
+        d = max_progress(v0, 20.0, 4.0, 3.0)
+        st = EgoState(s=0.0, l=0.0, v_lon=v0)
+        for _ in range(30):
+            st = integrate(st, 4.0, 0.0, 0.1, v_cap=20.0)
+        assert st.s == pytest.approx(d)
+
+
+def test_following_a_plan_at_the_tick_reproduces_its_waypoints():
+    spec = LatticeSpec(horizon_steps=3)
+    st = EgoState(s=0.0, l=0.0, v_lon=8.0, v_lat=0.0, t=0.0)
+    acts = np.array([[2.0, 2.0], [0.0, -2.0], [-4.0, 0.0]])
+    states = [st]
+    for a in acts:
+        row = expand(states[-1], a[None], 0.5, 30.0)[0]
+        states.append(EgoState(s=row[0], l=row[1], v_lon=row[2], v_lat=row[3], t=states[-1].t + 0.5))
+    plan = Plan(states=tuple(states), actions=acts, step_s=0.5, complete=True)
+    cur = st
+    for k in range(15):
+        cur, _, _ = follow(plan, cur, 0.1, 30.0)
+        if (k + 1) % 5 == 0:
+            w = states[(k + 1) // 5]
+            assert (cur.s, cur.l, cur.v_lon, cur.v_lat) == pytest.approx((w.s, w.l, w.v_lon, w.v_lat), abs=1e-9)
+    assert follow(plan, cur, 0.1, 30.0) is None

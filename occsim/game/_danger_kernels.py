@@ -1026,9 +1026,8 @@ def box_danger_path(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_slot,
                 return True
     if nlast < nf:
         return False
-    # the final, stopped pose is held for ever
+    # the final, stopped pose is held for ever: a pursuer not yet past it can still drive in
     tf = nf * dt
-    xlo_inf = x0lo + v_lo * v_lo / (2 * d)
     xlo_f = x0lo + dmin_(v_lo, tf, d)
     Xupf = x0hi + dmax_(v_hi, tf, a, V)
     uf = min(V, v_hi + a * tf)
@@ -1060,7 +1059,7 @@ def box_danger_path(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_slot,
                 if F >= A:
                     return True
                 continue
-        if xlo_inf <= B:
+        if xlo_f <= B:
             return True
     return False
 

@@ -18,8 +18,8 @@ that moment, and, for pursuers entering the lane later, by braking from the lane
 fastest speed they can have there). The rule ends when the ego leaves the lane. A longer
 vehicle is the union of l_min-long ones moving together, so boxes use l_min.
 
-After the rollout the ego stands still in Ω for ever: any pursuer that can still come to its
-final occupancy then counts, except a follower braking behind it.
+After the rollout the ego stands still in Ω for ever: any pursuer not yet past its final
+occupancy can still drive into it and counts, except a follower braking behind it.
 
 ``box_danger_reference`` re-implements the test step by step in plain Python for the agreement
 test with the kernel.
@@ -234,6 +234,6 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
                     if reach >= lo_ + off:
                         return True
                     continue
-            if f_lo + v_lo ** 2 / (2 * d) <= hi_ + off + length:
+            if f_lo + _dmin(v_lo, tf, d) <= hi_ + off + length:
                 return True
     return False

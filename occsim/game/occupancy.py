@@ -241,9 +241,31 @@ def _lane_segments(graph: LaneGraph):
     return out_seg, out_jv
 
 
+def body_margins(graph: LaneGraph, design_length: float = 5.0, design_width: float = 2.0) -> np.ndarray:
+    """(K,) how far [m] a rectangular vehicle (design size) following a curved lane reaches
+    beyond the lane section of its nominal arc-length span: (L/2)(W/2) times the lane's largest
+    curvature (turning angle per metre at its polyline vertices); 0 on straight lanes."""
+    out = np.zeros(len(graph))
+    for k, lane in enumerate(graph.lanes):
+        xy = lane.centre.xy
+        if len(xy) < 3:
+            continue
+        d = np.diff(xy, axis=0)
+        ln = np.hypot(d[:, 0], d[:, 1])
+        hd = np.arctan2(d[:, 1], d[:, 0])
+        turn = np.abs(np.angle(np.exp(1j * np.diff(hd))))
+        kappa = turn / (0.5 * (ln[:-1] + ln[1:]))
+        out[k] = 0.5 * design_length * 0.5 * design_width * float(kappa.max())
+    return out
+
+
 def build_occupancy_tables(route: Route, graph: LaneGraph, grid: RouteGrid, limits: EgoLimits,
-                           *, max_cells_per_query: int = 16, presence_margin: float = 0.1) -> OccupancyTables:
-    """Tabulate the occupancy of every lane of ``graph`` by the ego over ``grid``."""
+                           *, max_cells_per_query: int = 16, presence_margin: float = 0.1,
+                           design_length: float = 5.0, design_width: float = 2.0) -> OccupancyTables:
+    """Tabulate the occupancy of every lane of ``graph`` by the ego over ``grid``.
+
+    Curved lanes get their intervals widened by ``body_margins`` so that rectangular vehicles
+    of the design size (not only lane sections) are covered."""
     cell, cx, cy, hd, r_trans = cell_pieces(route, grid)
     hl, hw = limits.length / 2, limits.width / 2
     rho = float(np.hypot(hl, hw))
@@ -274,6 +296,9 @@ def build_occupancy_tables(route: Route, graph: LaneGraph, grid: RouteGrid, limi
     cert[np.isneginf(cert)] = np.inf
     r_cell = np.zeros((grid.n_s, grid.n_l, grid.n_psi))
     np.maximum.at(r_cell, cell, r_piece)
+    margin = body_margins(graph, design_length, design_width)
+    lo -= margin[:, None, None, None].astype(np.float32)
+    hi += margin[:, None, None, None].astype(np.float32)
     levels = max(1, int(np.ceil(np.log2(max_cells_per_query))))
     off = np.zeros(nk, dtype=np.int64)
     i0 = np.zeros(nk, dtype=np.int64)
@@ -340,12 +365,11 @@ def reference_interval(route: Route, lane, s: float, l: float, psi: float,
     densified to ``spacing`` metres (the extremes of that projection lie on the boundary).
     """
     import shapely
-    from shapely.geometry import LineString, Point
+    from shapely.geometry import LineString
 
     inter = footprint_polygon(route, s, l, psi, limits).intersection(lane_polygon(lane))
     if inter.is_empty or inter.area < 1e-9:
         return None
-    line = LineString(lane.centre.xy)
-    pts = shapely.get_coordinates(shapely.segmentize(inter.boundary, spacing))
-    sig = np.array([line.project(Point(p)) for p in pts])
+    pts = shapely.points(shapely.get_coordinates(shapely.segmentize(inter.boundary, spacing)))
+    sig = shapely.line_locate_point(LineString(lane.centre.xy), pts)
     return float(sig.min()), float(sig.max())

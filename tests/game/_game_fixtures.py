@@ -1,0 +1,206 @@
+"""Shared builders for the closed-loop game tests: scenario contexts (built once per process),
+shadows, and a vectorised pursuit simulator with exact rectangle overlap."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from occsim.game.closed_loop import GameContext
+from occsim.game.ego import EgoLimits, EgoState
+from occsim.game.shadows import ShadowArrays
+from occsim.road.route import build_route
+from occsim.road.sumo_net import load_network
+
+NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
+SCENES = {"summit": ("blind_summit", ["E0"]), "junction": ("t_junction", ["S2J", "J2W"]),
+          "overtake": ("overtake", ["E0"])}
+
+
+@lru_cache(maxsize=None)
+def context(scene: str) -> GameContext:
+    name, edges = SCENES[scene]
+    net = load_network(NETS / name / f"{name}.net.xml")
+    return GameContext.build(net, build_route(net, edges))
+
+
+def shadows(ctx: GameContext, rows) -> ShadowArrays:
+    """rows: (lane id, lo, hi, v_hi, open_rear)."""
+    return ShadowArrays(lane=np.array([ctx.graph.index(r[0]) for r in rows], dtype=np.int64),
+                        lo=np.array([r[1] for r in rows], float), hi=np.array([r[2] for r in rows], float),
+                        v_hi=np.array([r[3] for r in rows], float), open_rear=np.array([r[4] for r in rows], bool))
+
+
+# ------------------------------------------------------------------ exact geometry
+
+def corners(x, y, yaw, length, width) -> np.ndarray:
+    """(..., 4, 2) corners of centre-based rectangles."""
+    x, y, yaw, length, width = np.broadcast_arrays(*(np.asarray(a, float) for a in (x, y, yaw, length, width)))
+    c, s = np.cos(yaw), np.sin(yaw)
+    out = np.empty(x.shape + (4, 2))
+    for q, (a, b) in enumerate(((1, 1), (-1, 1), (-1, -1), (1, -1))):
+        out[..., q, 0] = x + a * length / 2 * c - b * width / 2 * s
+        out[..., q, 1] = y + a * length / 2 * s + b * width / 2 * c
+    return out
+
+
+def rects_overlap(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """Separating-axis test of rectangles given by corners (..., 4, 2): True where they overlap."""
+    sep = np.zeros(A.shape[:-2], dtype=bool)
+    for P in (A, B):
+        for e in range(2):
+            ax = P[..., e + 1, :] - P[..., e, :]
+            n = np.stack([-ax[..., 1], ax[..., 0]], axis=-1)
+            pa = np.einsum("...qd,...d->...q", A, n)
+            pb = np.einsum("...qd,...d->...q", B, n)
+            sep |= (pa.max(-1) < pb.min(-1)) | (pb.max(-1) < pa.min(-1))
+    return ~sep
+
+
+def ego_poses(ctx: GameContext, s, l, v_lon, v_lat):
+    """Cartesian pose of the ego footprint centre for Frenet states (any shape)."""
+    path = ctx.route.path
+    xy = path.position(s, l)
+    psi = np.where(v_lat == 0, 0.0, np.arctan2(v_lat, np.maximum(v_lon, 1e-12)))
+    return xy[..., 0], xy[..., 1], path.heading(s) + psi
+
+
+# ------------------------------------------------------------------ pursuit simulation
+
+class PathBank:
+    """Lane paths sampled densely: (path id, path coordinate) -> (x, y, heading, lane), vectorised."""
+
+    def __init__(self, ctx: GameContext, paths: list[list[tuple[int, float]]], step: float = 0.05,
+                 pad: float = 400.0):
+        self.step = step
+        self.paths = paths
+        xs, ys, hs, lanes, base, x0, n = [], [], [], [], [], [], []
+        route_lanes = [ctx.graph.index(l) for l in ctx.route.lane_ids if l in ctx.graph.lane_ids]
+        self.own_off = np.full((len(paths), len(ctx.graph)), np.nan)
+        total = 0
+        for p, path in enumerate(paths):
+            end = path[-1][1] + float(ctx.graph.length[path[-1][0]])
+            x = np.arange(-pad, end + pad, step)
+            px = np.zeros_like(x)
+            py = np.zeros_like(x)
+            ph = np.zeros_like(x)
+            lane = np.full(x.shape, -1, dtype=np.int64)
+            for q, (j, off) in enumerate(path):
+                c = ctx.graph.lanes[j].centre
+                ln = float(ctx.graph.length[j])
+                sel = (x >= (-np.inf if q == 0 else off)) & (x < (np.inf if q == len(path) - 1 else off + ln))
+                pos = c.position(x[sel] - off)
+                px[sel], py[sel], ph[sel] = pos[:, 0], pos[:, 1], c.heading(x[sel] - off)
+                lane[sel & (x >= off) & (x < off + ln)] = j
+                if j in route_lanes:
+                    self.own_off[p, j] = off
+            xs.append(px)
+            ys.append(py)
+            hs.append(ph)
+            lanes.append(lane)
+            base.append(total)
+            x0.append(x[0])
+            n.append(len(x))
+            total += len(x)
+        self.xs, self.ys, self.hs = np.concatenate(xs), np.concatenate(ys), np.concatenate(hs)
+        self.lane = np.concatenate(lanes)
+        self.base, self.x0, self.n = np.array(base), np.array(x0), np.array(n)
+
+    def at(self, pid: np.ndarray, xq: np.ndarray):
+        """pid (N, 1) path ids, xq (N, S) path coordinates."""
+        i = np.clip(np.round((xq - self.x0[pid]) / self.step).astype(np.int64), 0, self.n[pid] - 1) + self.base[pid]
+        return self.xs[i], self.ys[i], self.hs[i], self.lane[i]
+
+
+def bang_bang_strategies(t: np.ndarray, a_max: float, d_max: float, switches: np.ndarray) -> np.ndarray:
+    """(S, T) accelerations: accelerate then brake, brake then accelerate (each switching at
+    every time of ``switches``), and hold. The boundary of a double integrator's reachable set
+    is traced by single-switch bang-bang controls, so this family is the worst case."""
+    rows = [np.where(t < ts, a_max, -d_max) for ts in switches]
+    rows += [np.where(t < ts, -d_max, a_max) for ts in switches]
+    rows.append(np.zeros_like(t))
+    return np.array(rows)
+
+
+def random_strategies(rng, n: int, t: np.ndarray, a_max: float, d_max: float) -> np.ndarray:
+    """(n, T) piecewise-constant accelerations with random holds of 0.2-2 s."""
+    out = np.zeros((n, len(t)))
+    for i in range(n):
+        k = 0
+        while k < len(t):
+            hold = max(1, int(rng.uniform(0.2, 2.0) / (t[1] - t[0])))
+            out[i, k:k + hold] = rng.uniform(-d_max, a_max)
+            k += hold
+    return out
+
+
+def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank, pid: np.ndarray,
+                     front0: np.ndarray, v0: np.ndarray, length: np.ndarray, width: np.ndarray,
+                     accel: np.ndarray, vcap: np.ndarray, dt: float, t_end: np.ndarray,
+                     follower: str = "as_needed") -> np.ndarray:
+    """Execute manoeuvres against pursuers and report collisions.
+
+    Pair i: the ego from ego0[i] executing man[i] (a Manoeuvre, closed form) until t_end[i];
+    a pursuer on path pid[i] of ``bank`` with front at front0[i], speed v0[i], body
+    length/width, speed cap vcap[i]; strategies accel[i] (S, T), sampled every dt. The
+    follower rule is applied as the harness must: while the pursuer's front is in one of the
+    ego's route lanes, the ego's centre lies within that lane's half width plus half its own
+    width, and the ego's rearmost corner is ahead of the pursuer's front, the pursuer brakes at
+    d_max whenever going on would leave it unable to stop behind the ego ("as_needed"), or at
+    once ("always"). Returns (N, S): the footprints overlapped at some sample time.
+    """
+    lim: EgoLimits = ctx.limits
+    d = ctx.odd.d_max
+    n_pairs, n_strat, n_t = accel.shape
+    t = np.arange(n_t) * dt
+    S = np.zeros((n_pairs, n_t))
+    L = np.zeros((n_pairs, n_t))
+    VL = np.zeros((n_pairs, n_t))
+    VT = np.zeros((n_pairs, n_t))
+    for i in range(n_pairs):
+        S[i], L[i], VL[i], VT[i] = man[i].states(ego0[i], t)
+    ex, ey, eh = ego_poses(ctx, S, L, VL, VT)
+    psi = eh - ctx.route.path.heading(S)
+    # rearmost corner along the route (straight lanes exact; 0.15 m for the curve's chords)
+    rear_e = S - (lim.length / 2 * np.cos(psi) + lim.width / 2 * np.abs(np.sin(psi))) - 0.15
+    own = [(ctx.graph.index(lid), float(ctx.route.lane_start_s[q])) for q, lid in enumerate(ctx.route.lane_ids)
+           if lid in ctx.graph.lane_ids]
+    pid = pid[:, None]
+    x = np.repeat(front0[:, None], n_strat, axis=1).astype(float)
+    v = np.repeat(v0[:, None], n_strat, axis=1).astype(float)
+    hit = np.zeros((n_pairs, n_strat), dtype=bool)
+    reach = np.hypot(lim.length, lim.width) / 2 + np.hypot(length, width)[:, None] / 2 + 0.05
+    for k in range(n_t):
+        px, py, ph, _ = bank.at(pid, x - length[:, None] / 2)
+        plane = bank.at(pid, x)[3]
+        near = (np.hypot(px - ex[:, k:k + 1], py - ey[:, k:k + 1]) < reach) & (t[k] <= t_end)[:, None]
+        if near.any():
+            ii, ss = np.nonzero(near)
+            pc = corners(px[ii, ss], py[ii, ss], ph[ii, ss], length[ii], width[ii])
+            ec = corners(ex[ii, k], ey[ii, k], eh[ii, k], lim.length, lim.width)
+            ov = rects_overlap(pc, ec)
+            hit[ii[ov], ss[ov]] = True
+        duty = np.zeros((n_pairs, n_strat), dtype=bool)
+        gap = np.full((n_pairs, n_strat), np.inf)
+        for j, start in own:
+            w = float(ctx.graph.lanes[j].width)
+            ego_in = (np.abs(L[:, k]) <= w / 2 + lim.width / 2) & (S[:, k] >= start) \
+                & (S[:, k] <= start + float(ctx.graph.length[j])) & (t[k] <= t_end)
+            off = bank.own_off[pid[:, 0], j][:, None]
+            g = rear_e[:, k:k + 1] - start + off - x
+            m = (plane == j) & ego_in[:, None] & (g >= 0) & np.isfinite(off)
+            duty |= m
+            gap = np.where(m, np.minimum(gap, g), gap)
+        ve = VL[:, k:k + 1]
+        v_next = np.clip(v + accel[:, :, k] * dt, 0.0, vcap[:, None])
+        if follower == "always":
+            brake = duty
+        else:
+            gap_next = gap - 0.5 * (v + v_next) * dt + ve * dt
+            brake = duty & (gap_next + ve ** 2 / (2 * d) <= v_next ** 2 / (2 * d) + 0.05)
+        v_new = np.where(brake, np.maximum(v - d * dt, 0.0), v_next)
+        x = x + 0.5 * (v + v_new) * dt
+        v = v_new
+    return hit

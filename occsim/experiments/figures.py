@@ -101,27 +101,31 @@ def velocity_figures(runs: pd.DataFrame, traces_dir: Path, out_dir: Path) -> lis
 
 def sweep_figure(runs: pd.DataFrame, param: str, path: Path,
                  metrics: tuple[str, ...] = ("progress_m", "collided")) -> Path:
-    """Mean of each metric against a swept parameter, one line per scenario x planner
-    (error bars: min to max over seeds; ``collided`` becomes the collision rate)."""
+    """Mean of each metric (columns) against a swept parameter, one row of panels per
+    scenario and one line per planner; error bars span min to max over seeds, and
+    ``collided`` becomes the collision rate."""
     col = param if param.startswith("param.") else f"param.{param}"
     ok = runs[(runs["status"] == "ok") & runs[col].notna()].copy()
-    fig = new_figure(5.0 * len(metrics), 3.6)
-    for k, metric in enumerate(metrics):
-        ax = fig.add_subplot(1, len(metrics), k + 1)
-        ok["_y"] = ok[metric].astype(float)
-        for (scenario, planner), g in ok.groupby(["scenario", "planner"], sort=False):
-            stats = g.groupby(col)["_y"].agg(["mean", "min", "max"]).sort_index()
-            x = stats.index.to_numpy(dtype=float)
-            style = _style(planner)
-            ax.errorbar(x, stats["mean"], yerr=[stats["mean"] - stats["min"], stats["max"] - stats["mean"]],
-                        marker="o", capsize=3, color=style["color"], linestyle=style["linestyle"],
-                        label=f"{scenario} / {style['label']}")
-        ax.set_xlabel(col.removeprefix("param."))
-        ax.set_ylabel("collision rate" if metric == "collided" else metric)
-        if metric == "collided":
-            ax.set_ylim(-0.05, 1.05)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+    scenarios = list(dict.fromkeys(ok["scenario"]))
+    fig = new_figure(4.5 * len(metrics), 2.8 * max(1, len(scenarios)))
+    for i, scenario in enumerate(scenarios):
+        sc = ok[ok["scenario"] == scenario]
+        for k, metric in enumerate(metrics):
+            ax = fig.add_subplot(len(scenarios), len(metrics), i * len(metrics) + k + 1)
+            for planner, g in sc.groupby("planner", sort=False):
+                stats = g.assign(_y=g[metric].astype(float)).groupby(col)["_y"].agg(["mean", "min", "max"])
+                stats = stats.sort_index()
+                style = _style(planner)
+                ax.errorbar(stats.index.to_numpy(dtype=float), stats["mean"],
+                            yerr=[stats["mean"] - stats["min"], stats["max"] - stats["mean"]], marker="o",
+                            capsize=3, color=style["color"], linestyle=style["linestyle"], label=style["label"])
+            ax.set_title(scenario, fontsize=9)
+            ax.set_xlabel(col.removeprefix("param."))
+            ax.set_ylabel("collision rate" if metric == "collided" else metric)
+            if metric == "collided":
+                ax.set_ylim(-0.05, 1.05)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)
     return path

@@ -64,7 +64,8 @@ class ProcessRunner:
                                    initializer=exit_with_parent, initargs=(os.getpid(),))
 
     def warm_up(self) -> None:
-        """Start every worker and import SUMO there, so later timings exclude start-up."""
+        """Start every worker and run a tiny episode there, so later timings exclude start-up.
+        (Each warm-up is slow when cold, so concurrent ones land on different workers.)"""
         futures = [self._pool.submit(warm_up) for _ in range(self.workers)]
         for f in futures:
             f.result()

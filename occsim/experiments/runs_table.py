@@ -10,8 +10,12 @@ from pathlib import Path
 import pandas as pd
 
 ID_COLUMNS = ["run_id", "status", "error", "scenario", "scenario_name", "variant", "planner", "seed", "overrides"]
-# Fields that measure the machine rather than the episode: they differ between identical runs.
-TIMING_COLUMNS = ["wall_s", "plan_ms_median", "plan_ms_p95", "plan_ms_max"]
+
+
+def is_timing_column(name: str) -> bool:
+    """Fields that measure the machine rather than the episode (wall time, milliseconds of
+    computation): they differ between identical runs."""
+    return name == "wall_s" or name.endswith("_s_wall") or "_ms_" in name or name.endswith("_ms")
 
 
 def _cell(value):
@@ -68,5 +72,5 @@ def write_runs_table(path: Path, frame: pd.DataFrame) -> None:
 
 def comparable(frame: pd.DataFrame) -> pd.DataFrame:
     """The table without machine-timing fields, sorted by run id (for equality checks)."""
-    drop = [c for c in TIMING_COLUMNS if c in frame.columns]
+    drop = [c for c in frame.columns if is_timing_column(c)]
     return frame.drop(columns=drop).sort_values("run_id").reset_index(drop=True)

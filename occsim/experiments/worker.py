@@ -67,12 +67,18 @@ def execute(spec: RunSpec) -> RunOutcome:
     return RunOutcome(row, result.trace if spec.keep_trace else None, result.scene if spec.keep_scene else None)
 
 
-def warm_up() -> int:
-    """Import what a run needs (a pool calls this once per worker so timing excludes start-up)."""
+def warm_up(episode: bool = True) -> int:
+    """Import what a run needs and (with ``episode``) run a 0.5 s episode, so that later
+    timings exclude process start-up and the loading of compiled kernels. Returns the pid."""
+    import os
+
     import occsim.experiments.episode  # noqa: F401
+    from occsim.planning.base import PlannerKind
     from occsim.sim.sumo_home import sumo_home
 
     sumo_home()
     import libsumo  # noqa: F401
 
-    return 0
+    if episode:
+        execute(RunSpec("summit", PlannerKind.NAIVE, 0, (("duration_s", 0.5),), "summit"))
+    return os.getpid()

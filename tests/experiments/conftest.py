@@ -17,12 +17,15 @@ def experiment_file(tmp_path):
     return lambda body, name="exp.toml": write_experiment(tmp_path, body, name)
 
 
+# The planners search under a wall-clock budget, so a busy machine can change their plans;
+# on the open summit the naive plan (hold the limit) is found by the first incumbent whatever
+# the budget, which makes its rows a fair test of the runners themselves.
 SMALL_GRID = """
 name = "small"
 planners = ["naive"]
 seeds = [0, 1]
 traces = "first_seed"
-scenarios = ["junction_pass_traffic"]
+scenarios = ["summit_traffic"]
 
 [set]
 duration_s = 3.0

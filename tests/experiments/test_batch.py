@@ -22,7 +22,7 @@ from occsim.experiments.runs_table import comparable
 def _check_small_table(table, experiment):
     assert list(table["run_id"]) == [r.run_id for r in experiment.runs]  # grid order, each run once
     ok = table[table["status"] == "ok"]
-    assert len(ok) == 4 and set(ok["scenario"]) == {"junction_pass_traffic"}
+    assert len(ok) == 4 and set(ok["scenario"]) == {"summit_traffic"}
     assert ok["ticks"].tolist() == [31] * 4 and ok["sim_time_s"].tolist() == [3.0] * 4
     assert sorted(ok["param.traffic.density_scale"]) == [0.5, 0.5, 2.0, 2.0]
     err = table[table["status"] == "error"].iloc[0]

@@ -37,7 +37,7 @@ def test_velocity_and_sweep_figures_are_valid_pngs(tmp_path):
                          "collided": [False, True, True, True, False, False, False, False]})
     path = sweep_figure(runs, "traffic.density_scale", tmp_path / "sweep.png")
     with Image.open(path) as im:
-        assert im.format == "PNG" and im.size == (1000, 360)
+        assert im.format == "PNG" and im.size == (900, 280)  # one scenario: a row of two panels
     assert _distinct_colours(path) > 20
 
 

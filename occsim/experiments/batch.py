@@ -7,12 +7,15 @@ Layout of the output folder::
     DIR/traces/<id>.parquet  kept traces (``traces = ...`` in the experiment)
     DIR/traces/<id>.scene.parquet  other vehicles' poses of the runs to animate
     DIR/experiment.toml    a copy of the experiment file
+    DIR/batch.lock         held (flock) while a batch writes DIR; the kernel drops it on any exit
 
 Restarting the same command after a crash or a kill runs only the runs the journal lacks.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import os
 import time
 from dataclasses import dataclass
@@ -20,6 +23,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from occsim.errors import OccsimInputError
 from occsim.experiments.grid import Experiment, RunSpec
 from occsim.experiments.journal import Journal, read_journal
 from occsim.experiments.outputs import atomic_write_bytes, write_trace
@@ -27,6 +31,7 @@ from occsim.experiments.runs_table import runs_frame, write_runs_table
 from occsim.experiments.worker import STATUS_ERROR, STATUS_OK
 
 JOURNAL = "journal.jsonl"
+LOCK = "batch.lock"
 RUNS_TABLE = "runs.parquet"
 TRACES = "traces"
 
@@ -101,6 +106,25 @@ class _TableWriter:
         return frame
 
 
+@contextlib.contextmanager
+def exclusive(out_dir: Path):
+    """Hold DIR/batch.lock: two batches writing one folder would interleave their journals.
+    An flock dies with its process, so a killed batch never leaves the folder locked."""
+    with open(out_dir / LOCK, "a+") as fh:
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.seek(0)
+            holder = fh.read().strip() or "?"
+            raise OccsimInputError(f"{out_dir} is in use by another batch (pid {holder}); "
+                                   "wait for it or choose another --out") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"{os.getpid()}\n")
+        fh.flush()
+        yield
+
+
 def _progress(total: int, initial: int, name: str, enabled: bool):
     from tqdm import tqdm
 
@@ -114,6 +138,12 @@ def run_batch(experiment: Experiment, out_dir: Path, runner, *, retry_errors: bo
     it is entered only if there is something to run, and may already be open)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    with exclusive(out_dir):
+        return _run_locked(experiment, out_dir, runner, retry_errors, progress, table_interval_s)
+
+
+def _run_locked(experiment: Experiment, out_dir: Path, runner, retry_errors: bool, progress: bool,
+                table_interval_s: float) -> BatchResult:
     _remove_stale_temporaries(out_dir)
     if experiment.source.exists():
         atomic_write_bytes(out_dir / "experiment.toml", experiment.source.read_bytes())

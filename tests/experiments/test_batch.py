@@ -108,3 +108,17 @@ def test_a_batch_killed_mid_way_resumes_with_every_run_exactly_once(experiment_f
     assert len(lines) == 8 and len({row["run_id"] for row in lines}) == 8
     for run_id, row in done_before.items():
         assert table.set_index("run_id").loc[run_id, "wall_s"] == pytest.approx(row["wall_s"])
+
+
+def test_a_second_batch_on_a_folder_in_use_is_refused_before_running(small_grid, tmp_path):
+    from occsim.errors import OccsimInputError
+    from occsim.experiments.batch import exclusive
+
+    experiment = load_experiment(small_grid[0])
+    out = tmp_path / "busy"
+    out.mkdir()
+    with exclusive(out):
+        with pytest.raises(OccsimInputError) as info:
+            run_batch(experiment, out, ProcessRunner(1), progress=False)
+    assert f"in use by another batch (pid {os.getpid()})" in str(info.value)
+    assert not (out / JOURNAL).exists()

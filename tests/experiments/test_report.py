@@ -100,3 +100,17 @@ def test_unswept_parameter_columns_are_not_group_keys(table):
     s = summarise_runs(table)
     assert "param.duration_s" not in s.columns and len(s) == 3
     assert "duration_s" not in markdown_view(s).columns
+
+
+def test_report_command_prints_and_writes_the_summary(table, tmp_path, capsys):
+    from occsim.cli import main
+
+    assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no runs.parquet in" in err[0]
+    table.to_parquet(tmp_path / "runs.parquet", index=False)
+    assert main(["report", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith("| scenario | planner | traffic.density_scale |")
+    assert (tmp_path / "summary.md").read_text() in printed
+    assert len(pd.read_csv(tmp_path / "summary.csv")) == 3

@@ -527,13 +527,14 @@ def _lat_duration(fp, s0, v0, a_eff, l0, vlat0, lt, delay):
 
 
 @njit(cache=True)
-def _delay_needed(fp, OS, OL, OK, olen, owid, s0, v0, a_eff, l0, lt, T, band_half):
+def _delay_needed(fp, OS, OL, OK, olen, owid, s0, v0, a_eff, l0, lt, T, band_half, tan_psi):
     """Earliest start of a lateral move to ``lt`` that keeps clear, in the Frenet frame, of the
-    observed vehicles in the target lane (the rollout's exact collision check follows)."""
+    observed vehicles in the target lane (the rollout's exact collision check follows);
+    ``tan_psi`` bounds the heading deviation during the move."""
     dt = fp[P_DT]
     hl = fp[P_HL]
     hw = fp[P_HW]
-    sp = math.sqrt(fp[P_TAN_PSI] ** 2 / (1 + fp[P_TAN_PSI] ** 2))
+    sp = math.sqrt(tan_psi ** 2 / (1 + tan_psi ** 2))
     h_lon = hl + hw * sp
     h_lat = hl * sp + hw
     sign = 1.0 if lt > l0 else -1.0
@@ -708,7 +709,11 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
                     T = _lat_duration(fp, s0, vlon0, a_eff, l0, v_lat_start, lt, delay)
                     if T < 0.0 or abs(vlat0) > eps:
                         break
-                    dn = _delay_needed(fp, OS, OL, OK, olen, owid, s0, vlon0, a_eff, l0, lt, T, half_t[it])
+                    # heading bound of this move: peak lateral speed 1.5|d|/T over the slowest speed
+                    _, va = lon_const(s0, vlon0, a_eff, vcap, delay)
+                    _, vb = lon_const(s0, vlon0, a_eff, vcap, delay + T)
+                    tpk = min(fp[P_TAN_PSI], 1.5 * abs(lt - l0) / T / max(min(va, vb), 1e-3))
+                    dn = _delay_needed(fp, OS, OL, OK, olen, owid, s0, vlon0, a_eff, l0, lt, T, half_t[it], tpk)
                     dn = math.ceil(dn / dt - 1e-9) * dt
                     if dn <= delay + 1e-9:
                         break
@@ -747,7 +752,7 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
                     status = ST_OFF_ROAD
                     MI[r, 1] = n + 1
                     break
-                if (not lateral) or t >= delay + T - 1e-9:
+                if abs(vl) <= eps:
                     sl = _omega_core(s, l, v, vl, fp, g, om_valid, om_run, om_slot, lane_slot,
                                      olane, olen, ov, OS[n], OK[n])
                     if sl >= 0:
@@ -761,15 +766,15 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
                 MI[r, 0] = ST_NO_OMEGA
                 MI[r, 1] = H + 1
                 continue
-            if n_om == 0 and not lateral:
+            if n_om == 0:
                 dup = False
                 for q in range(r):
-                    if MI[q, 0] == ST_FEASIBLE and MI[q, 2] == 0 and MI[q, 4] == 0:
+                    if MI[q, 0] == ST_FEASIBLE and MI[q, 2] == 0:
                         dup = True
                 if dup:
-                    # lane keeping already in Omega is 'brake now' whatever the profile
+                    # already in Omega: every profile is 'brake now in the lane'
                     for q in range(r):
-                        if MI[q, 0] == ST_FEASIBLE and MI[q, 2] == 0 and MI[q, 4] == 0:
+                        if MI[q, 0] == ST_FEASIBLE and MI[q, 2] == 0:
                             MI[r, 1] = MI[q, 1]
                             for n in range(MI[q, 1]):
                                 S[r, n] = S[q, n]

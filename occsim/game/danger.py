@@ -134,8 +134,7 @@ def rollout_danger(ego: EgoState, observed, ctx, lane: int, rear, speed, length:
     K.point_danger_kernel(ctx.kernel, ctx.work, len(r), int(lane), rear, speed, float(length), out)
     out = out.astype(bool)
     # a duplicate is the same trajectory as the first 'brake now' rollout
-    first = [m for m in range(len(r)) if r.status[m] == RolloutStatus.FEASIBLE and r.omega_step[m] == 0
-             and r.manoeuvres[m].lat_duration == 0]
+    first = [m for m in range(len(r)) if r.status[m] == RolloutStatus.FEASIBLE and r.omega_step[m] == 0]
     for m in range(len(r)):
         if r.status[m] == RolloutStatus.DUPLICATE and first:
             out[m] = out[first[0]]
@@ -237,3 +236,14 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
             if f_lo + _dmin(v_lo, tf, d) <= hi_ + off + length:
                 return True
     return False
+
+
+def box_danger(ctx, r: int, lane: int, p_lo: float, p_hi: float, v_lo: float, v_hi: float,
+               length: float) -> bool:
+    """The kernel's box test for rollout r of the family last computed by ``rollout_occupancy``
+    (the workspace of ``ctx`` holds it): can some pursuer of the box catch the rollout?"""
+    a, w = ctx.arrays, ctx.work_arrays
+    return bool(K.box_danger(float(a.fp[K.P_DT]), float(a.fp[K.P_A_ODD]), float(a.fp[K.P_D_ODD]),
+                             a.path_lane, a.path_off, a.path_n, a.path_vcap, a.lane_path0, a.lane_slot,
+                             w.mi, w.WIN, w.OCC_LO, w.OCC_HI, w.OCC_PRES, w.OCC_CERT, w.EP, int(r), int(lane),
+                             float(p_lo), float(p_hi), float(v_lo), float(v_hi), float(length)))

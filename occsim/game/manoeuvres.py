@@ -82,7 +82,7 @@ class ManoeuvreParams:
     lat_margin: float = 0.3
     lon_margin: float = 0.5
     road_tol: float = 0.05
-    omega_margin: float = 0.3
+    omega_margin: float = 0.1
 
     @property
     def horizon_steps(self) -> int:
@@ -98,7 +98,8 @@ class Manoeuvre:
         a_lon: acceleration applied until Ω is reached [m/s^2].
         l_target: lateral target, route frame [m].
         lat_delay: wait before the lateral move starts [s].
-        lat_duration: duration of the lateral move [s] (0: none).
+        lat_duration: duration of the lateral move [s] (0: none); after t_omega the lateral
+            position is held.
         v_lat_start: lateral speed the move starts from [m/s].
         t_omega: time at which Ω is reached [s] (NaN if never).
         a_tail: braking of the Ω policy after t_omega [m/s^2].
@@ -127,7 +128,9 @@ class Manoeuvre:
             s = np.where(t > tom, s2, s)
             v = np.where(t > tom, v2, v)
         if self.lat_duration > 0:
-            l, vl = _hermite(ego.l, self.v_lat_start, self.l_target, self.lat_delay, self.lat_duration, t)
+            # the Ω policy keeps the lateral position reached at t_omega
+            l, vl = _hermite(ego.l, self.v_lat_start, self.l_target, self.lat_delay, self.lat_duration, pre)
+            vl = np.where(t > tom, 0.0, vl)
         else:
             l, vl = np.full(t.shape, ego.l), np.zeros(t.shape)
         return s, l, v, vl

@@ -111,6 +111,17 @@ def _add_runner_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from occsim.experiments.bench import collect, format_table, write_json
+
+    figures = collect(quick=args.quick, progress=lambda msg: print(msg, file=sys.stderr))
+    print(format_table(figures))
+    out = Path(args.json) if args.json else Path("results") / ("bench_quick.json" if args.quick else "bench.json")
+    write_json(out, figures)
+    print(f"-> {out}", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="occsim", description="SUMO co-simulation harness for safe "
                                 "occlusion-aware driving (hybrid-game planner vs FRS baseline).")
@@ -141,6 +152,11 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("dir", help="a batch output folder")
     rp.add_argument("--figures", action="store_true", help="also draw velocity and sweep figures")
     rp.set_defaults(func=_cmd_report)
+
+    be = sub.add_parser("bench", help="performance benchmarks (DESIGN §6), printed and written as JSON")
+    be.add_argument("--quick", action="store_true", help="a reduced run (under a minute)")
+    be.add_argument("--json", help="output file (default results/bench.json, or bench_quick.json with --quick)")
+    be.set_defaults(func=_cmd_bench)
 
     pp = sub.add_parser("paper", help="reproduce the paper's scenarios into results/paper/")
     _add_runner_options(pp)

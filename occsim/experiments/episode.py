@@ -32,7 +32,7 @@ from occsim.game.hidden_queries import contains_vehicle, draw_state
 
 TRACE_COLUMNS = ["t", "s", "l", "x", "y", "yaw", "v_lon", "v_lat", "a_lon", "a_lat", "mode", "plan_ms",
                  "visible_fraction", "hidden_len_m", "pursuer_visible", "gap_to_pursuer_m", "collided",
-                 "collision_with", "sumo_collision"]
+                 "collision_with", "sumo_collision", "replanned", "nodes_expanded", "plan"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,6 +94,31 @@ def _game_context(net_file: Path, edges: tuple[str, ...], odd, limits) -> GameCo
     return GameContext.build(net, route, lanes_of_interest(net, route), odd=odd, limits=limits)
 
 
+def _scripted_route_s(route: Route, snap: Snapshot) -> dict[str, float]:
+    """Route arc length of the centre of every scripted vehicle on the route corridor."""
+    out = {}
+    o = snap.others
+    for k, kind in enumerate(o.kind):
+        if kind is VehicleKind.SCRIPTED:
+            s, l = route.path.project(np.array([o.x[k], o.y[k]]))
+            if abs(float(l)) < 2.0:
+                out[o.ids[k]] = float(s)
+    return out
+
+
+def overtook(route: Route, first: Snapshot, last: Snapshot, start_s: float, end_s: float, end_l: float,
+             ego_length: float, lane_half_free: float) -> bool | None:
+    """Whether the ego passed every scripted vehicle that started ahead of it on its route and
+    ended back in its own lane; None when no scripted vehicle started ahead."""
+    before = {k: s for k, s in _scripted_route_s(route, first).items() if s > start_s}
+    if not before:
+        return None
+    after = _scripted_route_s(route, last)
+    lengths = dict(zip(last.others.ids, last.others.length))
+    passed = all(k in after and end_s - ego_length / 2 > after[k] + lengths[k] / 2 for k in before)
+    return bool(passed and abs(end_l) <= lane_half_free)
+
+
 def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                 fcd_file: Path | None = None, record_scene: bool = False) -> EpisodeResult:
     wall0 = time.perf_counter()
@@ -109,6 +134,7 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
     sumo_partners: set[str] = set()
     with harness as h:
         snap = h.snapshot()
+        first_snap = snap
         game = _game_context(scenario.net_file, tuple(scenario.ego.route), scenario.odd, limits)
         sensing = SensingContext.build(scenario, net, route, h.static_polygons(), graph=game.graph)
         planning = PlanningContext.build(net, route, sensing.graph, odd=scenario.odd, limits=limits,
@@ -124,9 +150,7 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
         # a pursuer present from t = 0 is admissible wherever it is: nothing was known before
         admissible: dict[int, bool] = {i: True for i in h.spawn_states}
         dt = h.dt
-        a_lon = a_lat = 0.0
         mode = "open_loop"
-        plan_ms = 0.0
         while True:
             ego_c, rects, hit = _contacts(snap, limits.length, limits.width)
             pursuer = pursuer_mask(snap)
@@ -134,24 +158,36 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
             sumo_partners.update(snap.sumo_collisions)
             if record_scene:
                 scene_rows.extend(scene_records(snap))
+            done = snap.t >= scenario.duration_s - 1e-9 or state.s >= scenario.ego.goal_s
+            decision = None
+            plan_ms = 0.0
+            if not done:
+                detected, obstacles, adversaries = tracker.update(snap, perceived.detected)
+                state = EgoState(s=state.s, l=state.l, v_lon=state.v_lon, v_lat=state.v_lat, t=snap.t)
+                world = WorldView(t=snap.t, ego=state, speed_limit=planning.speed_limit(state.s),
+                                  obstacles=obstacles, adversaries=adversaries, hidden=hidden, detected=detected,
+                                  visibility=perceived.visibility)
+                obs = Observation(t=snap.t, ego=state, speed_limit=world.speed_limit,
+                                  visibility=perceived.visibility, world=world)
+                t0 = time.perf_counter()
+                decision = planner.tick(obs, dt)
+                plan_ms = (time.perf_counter() - t0) * 1e3
+                mode = decision.mode.value
+            replanned = decision is not None and "nodes_expanded" in decision.info
+            # each row: the state at t and the decision taken at t (accelerations applied from t
+            # on, the mode, the planner's time and, on replanning ticks, the plan flattened as
+            # t, s, l, v_lon, v_lat per waypoint)
             rows.append((snap.t, state.s, state.l, snap.ego.x, snap.ego.y, snap.ego.yaw, state.v_lon, state.v_lat,
-                         a_lon, a_lat, mode, plan_ms, perceived.visibility.visible_fraction, hidden.total_length(),
+                         decision.a_lon if decision else 0.0, decision.a_lat if decision else 0.0, mode, plan_ms,
+                         perceived.visibility.visible_fraction, hidden.total_length(),
                          bool((perceived.detected & pursuer).any()), gap, bool(hit.any()),
                          ",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
-                         bool(snap.sumo_collisions)))
-            if snap.t >= scenario.duration_s - 1e-9 or state.s >= scenario.ego.goal_s:
+                         bool(snap.sumo_collisions), replanned,
+                         int(decision.info.get("nodes_expanded", 0)) if decision else 0,
+                         decision.plan.ravel().tolist() if replanned else []))
+            if done:
                 break
-            detected, obstacles, adversaries = tracker.update(snap, perceived.detected)
-            state = EgoState(s=state.s, l=state.l, v_lon=state.v_lon, v_lat=state.v_lat, t=snap.t)
-            world = WorldView(t=snap.t, ego=state, speed_limit=planning.speed_limit(state.s), obstacles=obstacles,
-                              adversaries=adversaries, hidden=hidden, detected=detected,
-                              visibility=perceived.visibility)
-            obs = Observation(t=snap.t, ego=state, speed_limit=world.speed_limit, visibility=perceived.visibility,
-                              world=world)
-            t0 = time.perf_counter()
-            decision = planner.tick(obs, dt)
-            plan_ms = (time.perf_counter() - t0) * 1e3
-            state, a_lon, a_lat, mode = decision.next_state, decision.a_lon, decision.a_lat, decision.mode.value
+            state = decision.next_state
             if state.s >= route.length - limits.length:
                 break  # the route ends: nothing more to drive
             ahead = None
@@ -186,7 +222,10 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                "seed": int(seed)}
     summary.update(summarise(trace, start_s=scenario.ego.start_s, goal_s=scenario.ego.goal_s,
                              junction_s=first_junction_s(route, net), crest_s=crest_s(route),
-                             ego_length=limits.length, overtaken=None))
+                             ego_length=limits.length,
+                             overtaken=overtook(route, first_snap, snap, scenario.ego.start_s, state.s, state.l,
+                                                limits.length,
+                                                (net.lane(route.lane_at(state.s)[0]).width - limits.width) / 2)))
     hit_ids = [c for c in trace["collision_with"] if c]
     summary["collision_with"] = hit_ids[0] if hit_ids else ""
     summary["sumo_collisions"] = len(sumo_partners)

@@ -50,6 +50,12 @@ def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s:
         "plan_ms_p95": float(np.percentile(plan_ms, 95)) if len(plan_ms) else float("nan"),
         "plan_ms_max": float(np.max(plan_ms)) if len(plan_ms) else float("nan"),
     }
+    if "replanned" in trace:
+        rp = plan_ms[trace["replanned"].to_numpy(dtype=bool)]
+        out["replans"] = int(len(rp))
+        out["replan_ms_median"] = float(np.median(rp)) if len(rp) else float("nan")
+        out["replan_ms_p95"] = float(np.percentile(rp, 95)) if len(rp) else float("nan")
+        out["replan_ms_max"] = float(np.max(rp)) if len(rp) else float("nan")
     front = s + ego_length / 2
     if junction_s is not None:
         stopped = (v < 0.1) & (front < junction_s)

@@ -61,3 +61,67 @@ def poses_hit_boxes(px, py, pyaw, hl, hw, box_off, boxes):
             if not _separated(ego, boxes[m]):
                 return True
     return False
+
+
+@njit(cache=True)
+def _path_pose(pxy, ps, s, l):
+    """Cartesian point and heading of Frenet (s, l) on a polyline (ends extended)."""
+    n = ps.shape[0]
+    lo, hi = 0, n - 2
+    while lo < hi:  # last segment whose start is <= s
+        mid = (lo + hi + 1) // 2
+        if ps[mid] <= s:
+            lo = mid
+        else:
+            hi = mid - 1
+    k = lo
+    dx = pxy[k + 1, 0] - pxy[k, 0]
+    dy = pxy[k + 1, 1] - pxy[k, 1]
+    seg = math.hypot(dx, dy)
+    tx, ty = dx / seg, dy / seg
+    u = s - ps[k]
+    return pxy[k, 0] + tx * u - ty * l, pxy[k, 1] + ty * u + tx * l, math.atan2(ty, tx)
+
+
+@njit(cache=True)
+def edge_clear(s0, l0, v0, vl0, a_lon, a_lat, dt, tick, base_tick, pxy, ps, l_lo, l_hi, g_s0, g_ds,
+               hl, hw, boxes, n_boxes):
+    """Whether one lattice edge stays inside the drivable band and clear of the obstacle boxes
+    predicted at each of its ticks (``boxes[t, :n_boxes[t]]``): the numba twin of
+    ``clearance.EdgeChecker.clear_reference``."""
+    n = int(round(dt / tick))
+    ego = np.empty((4, 2))
+    t_stop = v0 / -a_lon if a_lon < 0 else np.inf
+    n_cells = l_lo.shape[0]
+    for j in range(1, n + 1):
+        ts = j * tick
+        tt = min(ts, t_stop)
+        s = s0 + v0 * tt + 0.5 * a_lon * tt * tt
+        l = l0 + vl0 * ts + 0.5 * a_lat * ts * ts
+        v = max(v0 + a_lon * tt, 0.0)
+        vl = vl0 + a_lat * ts
+        i = min(max(int((s - g_s0) / g_ds), 0), n_cells - 1)
+        if l < l_lo[i] - 1e-6 or l > l_hi[i] + 1e-6:
+            return False
+        t = base_tick + j
+        if t >= boxes.shape[0]:
+            t = boxes.shape[0] - 1
+        m = n_boxes[t]
+        if m == 0:
+            continue
+        x, y, head = _path_pose(pxy, ps, s, l)
+        yaw = head + (math.atan2(vl, max(v, 1e-3)) if (v > 1e-3 or abs(vl) > 1e-3) else 0.0)
+        _corners(x, y, yaw, hl, hw, ego)
+        r = hl + hw
+        for b in range(m):
+            bx = boxes[t, b]
+            cx = 0.25 * (bx[0, 0] + bx[1, 0] + bx[2, 0] + bx[3, 0])
+            cy = 0.25 * (bx[0, 1] + bx[1, 1] + bx[2, 1] + bx[3, 1])
+            rb = 0.0
+            for k in range(4):
+                rb = max(rb, math.hypot(bx[k, 0] - cx, bx[k, 1] - cy))
+            if math.hypot(x - cx, y - cy) > r + rb:
+                continue
+            if not _separated(ego, bx):
+                return False
+    return True

@@ -65,6 +65,46 @@ def constant_seeds(spec: LatticeSpec, previous: list[tuple[float, float]] | None
     return out
 
 
+def _lateral_step(l: float, v: float, target: float, spec: LatticeSpec, dt: float) -> float:
+    """The lattice lateral acceleration that heads for ``target`` fastest without overshoot:
+    brake laterally once the stopping distance reaches the remaining offset."""
+    best, best_err = 0.0, np.inf
+    for a in spec.a_lat:
+        v1 = v + a * dt
+        if abs(v1) > spec.v_lat_max + 1e-9:
+            continue
+        l1 = l + v * dt + 0.5 * a * dt * dt
+        a_stop = max(abs(x) for x in spec.a_lat) or 1.0
+        stop = l1 + np.sign(v1) * v1 * v1 / (2 * a_stop)
+        err = abs(stop - target) + 1e-3 * abs(a)
+        if err < best_err - 1e-12:
+            best, best_err = a, err
+    return best
+
+
+def lateral_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], a_lons: tuple[float, ...],
+                  v_cap: Callable[[float], float]) -> list[list[tuple[float, float]]]:
+    """Seeds that move to each lateral target (e.g. the centre of another lane) and stay,
+    while accelerating at each of ``a_lons`` as far as the speed cap allows."""
+    dt = spec.step_s
+    out = []
+    for target in targets:
+        for a_req in a_lons:
+            s, l, v, vl = root.s, root.l, root.v_lon, root.v_lat
+            seq = []
+            for _ in range(spec.horizon_steps):
+                cap = v_cap(s)
+                a = max([a for a in spec.a_lon if a <= a_req + 1e-9 and v + a * dt <= cap + 1e-9] or [min(spec.a_lon)])
+                al = _lateral_step(l, vl, target, spec, dt)
+                seq.append((a, al))
+                s += max(v * dt + 0.5 * a * dt * dt, 0.0)
+                v = max(v + a * dt, 0.0)
+                l += vl * dt + 0.5 * al * dt * dt
+                vl += al * dt
+            out.append(seq)
+    return out
+
+
 def max_progress(v0: float, v_cap: float, a_max: float, t: float) -> float:
     """Largest distance in ``t`` seconds from speed v0 accelerating at a_max up to v_cap."""
     if v0 >= v_cap:
@@ -76,7 +116,7 @@ def max_progress(v0: float, v_cap: float, a_max: float, t: float) -> float:
 def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callable[[float], float],
            a_max: float, accept: Callable[[Node, EgoState, tuple[float, float]], tuple[bool, object]],
            penalty: Callable[[EgoState, tuple[float, float]], float], root_payload: object = None,
-           max_expansions: int = 4000, time_budget_ms: float = 200.0,
+           max_expansions: int = 4000, max_children: int = 100000,
            seeds: list[list[tuple[float, float]]] | None = None) -> SearchResult:
     """Find the plan of ``spec.horizon_steps`` edges with the least cost.
 
@@ -86,6 +126,9 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     check becomes the incumbent, which bounds the search (nodes that cannot beat it are not
     expanded) and is returned if the budget runs out first. Without a complete plan the
     deepest accepted node with the least cost is returned with ``complete=False``.
+
+    The budget counts expansions and checked children, never wall time, so that a run is
+    reproducible: the same seed gives the same plan on any machine.
     """
     t0 = time.perf_counter()
     dt = spec.step_s
@@ -140,7 +183,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         closed.add(key)
         if (node.k, -node.g) > (best_partial.k, -best_partial.g):
             best_partial = node
-        if expanded >= max_expansions or (time.perf_counter() - t0) * 1e3 > time_budget_ms:
+        if expanded >= max_expansions or generated >= max_children:
             break
         expanded += 1
         st = node.state

@@ -12,7 +12,8 @@ import numpy as np
 from occsim.game.ego import EgoState
 from occsim.game.shadows import ShadowArrays
 from occsim.planning import _frs_kernels as K
-from occsim.planning.astar import Node, constant_seeds, search
+from occsim.planning.astar import Node, search
+from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import PlannerKind
 from occsim.planning.clearance import TICK_S, EdgeChecker, lane_penalty
 from occsim.planning.context import PlanningContext
@@ -77,10 +78,10 @@ def own_lane_centred(ctx: PlanningContext, st: EgoState) -> bool:
 class BaselinePlanner(ModeMachinePlanner):
     kind = PlannerKind.BASELINE
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 1500, time_budget_ms: float = 40.0):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 1500, max_children: int = 600):
         super().__init__(ctx)
         self.max_expansions = max_expansions
-        self.time_budget_ms = time_budget_ms
+        self.max_children = max_children
 
     def _braking_clear(self, frs: FrsOccupancy, st: EgoState, tick: int) -> tuple[bool, float]:
         """Full braking straight on from ``st`` stays clear of the FRS; also the stop point."""
@@ -142,8 +143,8 @@ class BaselinePlanner(ModeMachinePlanner):
 
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
-                     time_budget_ms=self.time_budget_ms,
-                     seeds=constant_seeds(ctx.lattice, self._previous_actions(view)))
+                     max_children=self.max_children,
+                     seeds=planning_seeds(ctx, view, self._previous_actions(view)))
         self.last_info = {"nodes_expanded": res.expanded, "nodes_generated": res.generated,
                           "search_ms": res.elapsed_ms, "plan_complete": res.complete}
         if not res.complete:

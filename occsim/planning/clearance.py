@@ -12,51 +12,59 @@ from occsim.planning import _clearance_kernels as K
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import rollout_edge
 from occsim.planning.world import WorldView
-from occsim.road.footprint import rectangle_corners
+from occsim.road.footprint import overlaps, rectangle_corners
 
 TICK_S = 0.1
 CLEARANCE_M = 0.3   # margin kept around the ego footprint against observed vehicles [m]
 
 
 class EdgeChecker:
-    """Checks edges of one search against the obstacles predicted at every 0.1 s tick."""
+    """Checks edges of one search against the obstacles predicted at every 0.1 s tick
+    (boxes for the whole horizon are predicted once per search)."""
 
-    def __init__(self, ctx: PlanningContext, view: WorldView, include_adversaries: bool = False):
+    def __init__(self, ctx: PlanningContext, view: WorldView):
         self.ctx = ctx
         self.view = view
-        self._boxes: dict[int, np.ndarray] = {}
-        self.include_adversaries = include_adversaries
-
-    def _obstacles_at(self, tick: int) -> np.ndarray:
-        box = self._boxes.get(tick)
-        if box is None:
-            o = self.view.obstacles
-            if len(o):
-                p = o.predict(tick * TICK_S)
-                box = rectangle_corners(p.x, p.y, p.yaw, p.length, p.width)
-            else:
-                box = np.zeros((0, 4, 2))
-            self._boxes[tick] = box
-        return box
+        n_ticks = int(round(ctx.lattice.horizon_steps * ctx.lattice.step_s / TICK_S)) + 2
+        o = view.obstacles
+        self.boxes = np.zeros((n_ticks, max(len(o), 1), 4, 2))
+        self.n_boxes = np.zeros(n_ticks, dtype=np.int64)
+        if len(o):
+            for k in range(n_ticks):
+                p = o.predict(k * TICK_S)
+                self.boxes[k, :len(o)] = rectangle_corners(p.x, p.y, p.yaw, p.length, p.width)
+            self.n_boxes[:] = len(o)
+        path = ctx.route.path
+        self._path = (np.ascontiguousarray(path.xy), np.ascontiguousarray(path.s))
+        self._hl = ctx.limits.length / 2 + CLEARANCE_M
+        self._hw = ctx.limits.width / 2 + CLEARANCE_M
 
     def clear(self, start: EgoState, action, end: EgoState) -> bool:
+        ctx = self.ctx
+        base = int(round((start.t - self.view.t) / TICK_S))
+        return bool(K.edge_clear(start.s, start.l, start.v_lon, start.v_lat, float(action[0]), float(action[1]),
+                                 ctx.lattice.step_s, TICK_S, base, self._path[0], self._path[1], ctx.l_lo,
+                                 ctx.l_hi, ctx.grid_s0, ctx.grid_ds, self._hl, self._hw, self.boxes, self.n_boxes))
+
+    def clear_reference(self, start: EgoState, action, end: EgoState) -> bool:
+        """Slow numpy/SAT version of ``clear``."""
         ctx = self.ctx
         pts = rollout_edge(start, action[0], action[1], ctx.lattice.step_s, TICK_S)
         i = np.clip(((pts[:, 0] - ctx.grid_s0) / ctx.grid_ds).astype(np.int64), 0, len(ctx.l_lo) - 1)
         if np.any(pts[:, 1] < ctx.l_lo[i] - 1e-6) or np.any(pts[:, 1] > ctx.l_hi[i] + 1e-6):
             return False
-        if len(self.view.obstacles) == 0:
-            return True
         base = int(round((start.t - self.view.t) / TICK_S))
-        boxes = [self._obstacles_at(base + j + 1) for j in range(len(pts))]
-        box_off = np.concatenate([[0], np.cumsum([len(b) for b in boxes])]).astype(np.int64)
         path = ctx.route.path
-        xy = path.position(pts[:, 0], pts[:, 1])
-        moving = (pts[:, 2] > 1e-3) | (np.abs(pts[:, 3]) > 1e-3)
-        yaw = path.heading(pts[:, 0]) + np.where(moving, np.arctan2(pts[:, 3], np.maximum(pts[:, 2], 1e-3)), 0.0)
-        return not K.poses_hit_boxes(np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1]), yaw,
-                                     ctx.limits.length / 2 + CLEARANCE_M, ctx.limits.width / 2 + CLEARANCE_M,
-                                     box_off, np.ascontiguousarray(np.concatenate(boxes)))
+        for j, (s, l, v, vl) in enumerate(pts):
+            t = min(base + j + 1, len(self.n_boxes) - 1)
+            if self.n_boxes[t] == 0:
+                continue
+            xy = path.position(s, l)
+            yaw = float(path.heading(s)) + (math.atan2(vl, max(v, 1e-3)) if v > 1e-3 or abs(vl) > 1e-3 else 0.0)
+            ego = rectangle_corners(xy[0], xy[1], yaw, 2 * self._hl, 2 * self._hw)[0]
+            if overlaps(ego, self.boxes[t, :self.n_boxes[t]]).any():
+                return False
+        return True
 
 
 def lane_penalty(ctx: PlanningContext, state: EgoState, action) -> float:

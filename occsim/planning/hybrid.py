@@ -9,7 +9,8 @@ import numpy as np
 from occsim.game.closed_loop import plan_safe
 from occsim.game.ego import EgoState
 from occsim.game.hidden import HiddenSet
-from occsim.planning.astar import Node, constant_seeds, search
+from occsim.planning.astar import Node, search
+from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import PlannerKind
 from occsim.planning.clearance import EdgeChecker, lane_penalty
 from occsim.planning.context import PlanningContext
@@ -32,10 +33,10 @@ class _NodeSets:
 class HybridPlanner(ModeMachinePlanner):
     kind = PlannerKind.HYBRID
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, time_budget_ms: float = 40.0):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, max_children: int = 300):
         super().__init__(ctx)
         self.max_expansions = max_expansions
-        self.time_budget_ms = time_budget_ms
+        self.max_children = max_children
 
     def verify(self, view: WorldView, nxt: EgoState) -> bool:
         tau = nxt.t - view.t
@@ -71,8 +72,8 @@ class HybridPlanner(ModeMachinePlanner):
 
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      lambda st, a: lane_penalty(ctx, st, a), root_payload=_NodeSets(view.hidden),
-                     max_expansions=self.max_expansions, time_budget_ms=self.time_budget_ms,
-                     seeds=constant_seeds(ctx.lattice, self._previous_actions(view)))
+                     max_expansions=self.max_expansions, max_children=self.max_children,
+                     seeds=planning_seeds(ctx, view, self._previous_actions(view)))
         self.last_info = {"nodes_expanded": res.expanded, "nodes_generated": res.generated,
                           "search_ms": res.elapsed_ms, "plan_complete": res.complete}
         if not res.nodes:

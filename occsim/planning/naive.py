@@ -7,7 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from occsim.game.ego import EgoState
-from occsim.planning.astar import Node, constant_seeds, search
+from occsim.planning.astar import Node, search
+from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Decision, Mode, Observation, Planner, PlannerKind, integrate
 from occsim.planning.clearance import EdgeChecker, lane_penalty
 from occsim.planning.context import PlanningContext
@@ -18,13 +19,14 @@ from occsim.planning.world import WorldView
 class NaivePlanner(Planner):
     kind = PlannerKind.NAIVE
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, time_budget_ms: float = 20.0):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, max_children: int = 400):
         super().__init__(ctx.limits)
         self.ctx = ctx
         self.plan: Plan | None = None
         self.t_replan = -np.inf
         self.max_expansions = max_expansions
-        self.time_budget_ms = time_budget_ms
+        self.max_children = max_children
+        self.last_info: dict = {}
 
     def _previous_actions(self, view: WorldView):
         from occsim.planning.plan import remaining_actions
@@ -41,8 +43,10 @@ class NaivePlanner(Planner):
 
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
-                     time_budget_ms=self.time_budget_ms,
-                     seeds=constant_seeds(ctx.lattice, self._previous_actions(view)))
+                     max_children=self.max_children,
+                     seeds=planning_seeds(ctx, view, self._previous_actions(view)))
+        self.last_info = {"nodes_expanded": res.expanded, "nodes_generated": res.generated,
+                          "search_ms": res.elapsed_ms, "plan_complete": res.complete}
         if not res.nodes:
             return None
         return Plan(states=tuple(n.state for n in res.nodes),
@@ -51,8 +55,10 @@ class NaivePlanner(Planner):
 
     def tick(self, obs: Observation, dt: float) -> Decision:
         view: WorldView = obs.world
+        info: dict = {}
         if view.t >= self.t_replan - 1e-9 or self.plan is None:
             self.plan = self._search(view)
+            info = dict(self.last_info)
             self.t_replan = view.t + self.ctx.lattice.step_s
         step = follow(self.plan, view.ego, dt, self.ctx.speed_limit(view.ego.s)) if self.plan else None
         if step is None:
@@ -60,6 +66,7 @@ class NaivePlanner(Planner):
             ego = view.ego
             a_lat = float(np.clip(-ego.v_lat / dt, -4.0, 4.0))
             nxt = integrate(ego, self.limits.a_lon_min, a_lat, dt)
-            return Decision(next_state=nxt, a_lon=self.limits.a_lon_min, a_lat=a_lat, mode=Mode.OPEN_LOOP)
+            return Decision(next_state=nxt, a_lon=self.limits.a_lon_min, a_lat=a_lat, mode=Mode.OPEN_LOOP, info=info)
         nxt, a_lon, a_lat = step
-        return Decision(next_state=nxt, a_lon=a_lon, a_lat=a_lat, mode=Mode.OPEN_LOOP, plan=self.plan.waypoints())
+        return Decision(next_state=nxt, a_lon=a_lon, a_lat=a_lat, mode=Mode.OPEN_LOOP, plan=self.plan.waypoints(),
+                        info=info)

@@ -20,3 +20,42 @@ def test_clearance_kernel_agrees_with_the_separating_axis_reference():
         agree += got == ref
         hits += ref
     assert agree == 3000 and 300 < hits < 2700
+
+
+def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road():
+    from occsim.game.ego import EgoLimits, EgoState
+    from occsim.game.hidden import HiddenSet, VisibleIntervals
+    from occsim.game.observed import Observed
+    from occsim.perception.occluders import Occluders
+    from occsim.planning.clearance import EdgeChecker
+    from occsim.planning.context import PlanningContext
+    from occsim.planning.world import WorldView
+    from occsim.road.route import build_route
+    from occsim.road.sumo_net import load_network
+    from occsim.game.lane_graph import lanes_of_interest
+    from occsim.game.odd import ODD
+    from occsim.sim.netbuild import nets_dir
+
+    net = load_network(nets_dir() / "overtake" / "overtake.net.xml")
+    route = build_route(net, ["E0"])
+    graph = lanes_of_interest(net, route)
+    ctx = PlanningContext.build(net, route, graph, odd=ODD(), limits=EgoLimits(), horizon_steps=4, step_s=0.5,
+                                statics=Occluders.empty(), terrain=None, sensor_height=1.6, sensor_range=200.0)
+    rng = np.random.default_rng(5)
+    agree = blocked = 0
+    for trial in range(400):
+        n = int(rng.integers(1, 4))
+        lanes = rng.integers(0, len(graph), n)
+        obs = Observed.on_lanes(graph, [f"v{i}" for i in range(n)], lanes, rng.uniform(50, 200, n),
+                                rng.uniform(0, 20, n), np.full(n, 12.0), np.full(n, 2.5))
+        ego = EgoState(s=float(rng.uniform(60, 160)), l=float(rng.choice([0.0, 1.0, 3.5])),
+                       v_lon=float(rng.uniform(0, 20)), v_lat=float(rng.choice([-1.0, 0.0, 1.0])), t=0.0)
+        hidden = HiddenSet.initial(graph, VisibleIntervals.nothing(graph), 0.0, ODD())
+        view = WorldView(t=0.0, ego=ego, speed_limit=20.0, obstacles=obs, adversaries=(), hidden=hidden, detected=obs)
+        ec = EdgeChecker(ctx, view)
+        for a in ctx.actions[rng.choice(len(ctx.actions), 5, replace=False)]:
+            start = EgoState(s=ego.s, l=ego.l, v_lon=ego.v_lon, v_lat=ego.v_lat, t=0.5 * int(rng.integers(0, 3)))
+            got, ref = ec.clear(start, a, start), ec.clear_reference(start, a, start)
+            agree += got == ref
+            blocked += not ref
+    assert agree == 2000 and 200 < blocked < 1800

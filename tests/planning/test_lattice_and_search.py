@@ -73,7 +73,7 @@ def test_astar_finds_the_brute_force_optimum_under_a_wall():
     root = EgoState(s=0.0, l=0.0, v_lon=10.0)
     ok = lambda st: not (st.s > 30.0 and st.t < 1.5 + 1e-9) and st.s <= 40.0
     res = search(root, spec, actions, lambda s: 20.0, 4.0, lambda p, c, a: (ok(c), None),
-                 lambda st, a: 0.0, max_expansions=100000, time_budget_ms=1e6)
+                 lambda st, a: 0.0, max_expansions=100000)
     assert res.complete
     cost = sum(20.0 * 0.5 - (b.state.s - a.state.s) for a, b in zip(res.nodes, res.nodes[1:]))
     assert cost == pytest.approx(_brute_force_best(root, spec, actions, 20.0, ok))
@@ -85,7 +85,7 @@ def test_a_seed_plan_is_returned_when_the_search_has_no_budget():
     actions = edge_actions(spec, EgoLimits())
     root = EgoState(s=0.0, l=0.0, v_lon=10.0)
     res = search(root, spec, actions, lambda s: 20.0, 4.0, lambda p, c, a: (True, None), lambda st, a: 0.0,
-                 max_expansions=0, time_budget_ms=1e6, seeds=constant_seeds(spec))
+                 max_expansions=0, seeds=constant_seeds(spec))
     assert res.complete and len(res.nodes) == 6
     assert all(n.action == (4.0, 0.0) for n in res.nodes[1:])   # the cheapest constant seed
 

@@ -24,13 +24,15 @@ EGO_COLOUR = "#ff00aa"
 @dataclass(frozen=True)
 class AnimationSpec:
     """Attributes:
-        frame_dt_s: simulated time between frames [s].
-        fps: GIF frames per second (playback speed = fps * frame_dt_s times real time).
+        frame_dt_s: simulated time between frames [s] (stretched to keep ``max_frames``).
+        max_frames: most frames per GIF (long episodes are sampled more sparsely).
+        fps: GIF frames per second (playback speed = fps * frame spacing times real time).
         view_m: side of the square window that follows the ego [m].
         size_in: figure side [in] (100 dpi).
     """
 
     frame_dt_s: float = 0.3
+    max_frames: int = 60
     fps: float = 10.0
     view_m: float = 120.0
     size_in: float = 5.0
@@ -49,9 +51,10 @@ def building_polygons(files) -> list[np.ndarray]:
     return out
 
 
-def _frame_times(trace: pd.DataFrame, frame_dt_s: float) -> np.ndarray:
+def _frame_times(trace: pd.DataFrame, frame_dt_s: float, max_frames: int) -> np.ndarray:
     t = trace["t"].to_numpy(dtype=float)
-    wanted = np.arange(t[0], t[-1] + 1e-9, frame_dt_s)
+    dt = max(frame_dt_s, (t[-1] - t[0]) / max(max_frames - 1, 1))
+    wanted = np.arange(t[0], t[-1] + 1e-9, dt)
     return t[np.unique(np.searchsorted(t, wanted - 1e-9).clip(0, len(t) - 1))]
 
 
@@ -103,7 +106,7 @@ def animate(trace: pd.DataFrame, scene: pd.DataFrame, net: RoadNetwork, path: Pa
     path.parent.mkdir(parents=True, exist_ok=True)
     writer = PillowWriter(fps=spec.fps)
     with writer.saving(fig, str(path), dpi=100):
-        for t in _frame_times(trace, spec.frame_dt_s):
+        for t in _frame_times(trace, spec.frame_dt_s, spec.max_frames):
             for a in artists:
                 a.remove()
             k = int(np.searchsorted(t_all, t - 1e-9))

@@ -71,3 +71,7 @@ def test_episode_animation_is_a_multi_frame_gif_that_follows_the_ego(tmp_path):
         assert np.abs(frame[centre] - [0xFF, 0x00, 0xAA]).max() < 40
     assert not np.array_equal(frames[0], frames[-1])
     assert _distinct_colours(path) > 20
+    # long episodes are sampled more sparsely rather than making huge GIFs
+    short = animate(trace, scene, net, tmp_path / "short.gif", spec=AnimationSpec(max_frames=3, size_in=2.0))
+    with Image.open(short) as im:
+        assert im.n_frames == 3 and im.size == (200, 200)

@@ -108,7 +108,7 @@ def test_findings_and_readme_on_a_hand_made_table(tmp_path):
     batch = BatchResult(tmp_path, runs, 7, 0, 1, 1.0)
     figure = tmp_path / "figures" / "velocity_summit.png"
     text = readme_text(experiment, batch, summary, findings_frame(summary), [figure], tmp_path, None)
-    assert "7 runs: 6 ok, 1 errors" in text
+    assert "7 runs: 6 ok, 1 errors, code `" in text
     assert f"- `baseline` (1 run): {missing}" in text
     assert "![velocity_summit](figures/velocity_summit.png)" in text
     assert "| junction_pass_traffic | hybrid creeps" in text and "125.0 m vs baseline 40.0 m" in text

@@ -105,8 +105,8 @@ def readme_text(experiment: Experiment, batch: BatchResult, summary: pd.DataFram
         lines.append("")
     lines += ["## The paper's findings", "", to_markdown(findings), "",
               "## Summary per scenario x planner", "",
-              "Collision rate with a 95% Wilson interval; plan time: median of the runs' median "
-              "replanning times and the worst run's 95th percentile [ms].", "",
+              "Collision rate with a 95% Wilson interval; planning time [ms]: median of the runs' "
+              "medians, the worst run's 95th percentile, and the maximum (replanning steps).", "",
               to_markdown(markdown_view(summary.drop(columns=["error"], errors="ignore"))), ""]
     rel = [p.relative_to(out_dir) for p in figures]
     velocity = [p for p in rel if p.name.startswith("velocity_") and p.name != "velocity_all.png"]

@@ -50,7 +50,14 @@ def _nanmean(values) -> float:
     return float(np.nanmean(arr)) if np.isfinite(arr).any() else float("nan")
 
 
-def _group_row(g: pd.DataFrame) -> dict:
+def _plan_prefix(frame: pd.DataFrame) -> str:
+    """``replan_ms`` (time of the replanning steps) when the table has it, else ``plan_ms``
+    (every tick, most of which only follow the current plan)."""
+    col = "replan_ms_median"
+    return "replan_ms" if col in frame.columns and frame[col].notna().any() else "plan_ms"
+
+
+def _group_row(g: pd.DataFrame, plan: str) -> dict:
     ok = g[g["status"] == "ok"]
     n = len(ok)
     errors = g.loc[g["status"] != "ok", "error"]
@@ -70,9 +77,9 @@ def _group_row(g: pd.DataFrame) -> dict:
         # share of all ok ticks spent in the closed-loop (evasive) mode
         "closed_loop_share": (float(ok["closed_loop_ticks"].sum() / ok["ticks"].sum())
                               if n and ok["ticks"].sum() > 0 else float("nan")),
-        "plan_ms_p50": float(ok["plan_ms_median"].median()) if n else float("nan"),
-        "plan_ms_p95_worst": float(ok["plan_ms_p95"].max()) if n else float("nan"),
-        "plan_ms_max": float(ok["plan_ms_max"].max()) if n else float("nan"),
+        f"{plan}_p50": float(ok[f"{plan}_median"].median()) if n else float("nan"),
+        f"{plan}_p95_worst": float(ok[f"{plan}_p95"].max()) if n else float("nan"),
+        f"{plan}_max": float(ok[f"{plan}_max"].max()) if n else float("nan"),
     }
     for col, name in (("stopped_before_junction", "stopped_before_junction_rate"),
                       ("overtake_completed", "overtake_completed_rate")):
@@ -89,9 +96,10 @@ def _group_row(g: pd.DataFrame) -> dict:
 def summarise_runs(runs: pd.DataFrame) -> pd.DataFrame:
     """One row per group (see :func:`group_keys`), in the order groups first appear."""
     keys = group_keys(runs)
+    plan = _plan_prefix(runs)
     out = []
     for key, g in runs.groupby(keys, sort=False, dropna=False):
-        out.append({**dict(zip(keys, key)), **_group_row(g)})
+        out.append({**dict(zip(keys, key)), **_group_row(g, plan)})
     frame = pd.DataFrame(out)
     if len(frame):
         frame["collisions"] = frame["collisions"].astype("Int64")  # a count, missing without ok runs

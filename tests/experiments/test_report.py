@@ -114,3 +114,12 @@ def test_report_command_prints_and_writes_the_summary(table, tmp_path, capsys):
     assert printed.startswith("| scenario | planner | traffic.density_scale |")
     assert (tmp_path / "summary.md").read_text() in printed
     assert len(pd.read_csv(tmp_path / "summary.csv")) == 3
+
+
+def test_replanning_times_are_reported_when_the_table_has_them(table):
+    table["replan_ms_median"] = [10.0, 30.0, 20.0, 5.0, float("nan")]
+    table["replan_ms_p95"] = [15.0, 45.0, 25.0, 6.0, float("nan")]
+    table["replan_ms_max"] = [16.0, 50.0, 26.0, 7.0, float("nan")]
+    s = summarise_runs(table)
+    assert "plan_ms_p50" not in s.columns
+    assert (s["replan_ms_p50"].iloc[0], s["replan_ms_p95_worst"].iloc[0], s["replan_ms_max"].iloc[0]) == (20.0, 45.0, 50.0)

@@ -100,5 +100,5 @@ def test_static_polygons_are_normalised_and_validated():
 def test_read_junction_buildings():
     polys = read_polygons(NETS / "t_junction" / "t_junction.poly.add.xml")
     assert sorted(polys) == ["building_n", "building_se", "building_sw"]
-    np.testing.assert_allclose(polys["building_sw"], [[-60, -60], [-10, -60], [-10, -9], [-60, -9]])
+    np.testing.assert_allclose(polys["building_sw"], [[-70, -70], [-18, -70], [-18, -14], [-70, -14]])
     assert read_polygons(NETS / "t_junction" / "t_junction.poly.add.xml", types=("tree",)) == {}

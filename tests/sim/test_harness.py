@@ -132,7 +132,7 @@ def test_static_occluders_come_from_the_additional_polygons():
     with h:
         polys = h.static_polygons()
     assert len(polys) == 3
-    assert any(np.allclose(p.min(axis=0), [-60.0, -60.0]) and np.allclose(p.max(axis=0), [-10.0, -9.0]) for p in polys)
+    assert any(np.allclose(p.min(axis=0), [-70.0, -70.0]) and np.allclose(p.max(axis=0), [-18.0, -14.0]) for p in polys)
 
 
 def test_pursuer_spawns_at_its_time_and_position():

@@ -12,13 +12,16 @@ import time
 from pathlib import Path
 
 from occsim.experiments.batch import run_batch
-from occsim.experiments.grid import parse_experiment
+from occsim.experiments.grid import RunSpec, parse_experiment
 from occsim.experiments.pool_runner import ProcessRunner
+from occsim.planning.base import PlannerKind
+
+SCENARIO = "junction_pass_traffic"
 
 
 def bench_grid(runs: int, duration_s: float) -> dict:
     """A raw experiment table: ``runs`` seeds of the junction with traffic, naive planner."""
-    return {"name": "bench_batch", "planners": ["naive"], "seeds": runs, "scenarios": ["junction_pass_traffic"],
+    return {"name": "bench_batch", "planners": ["naive"], "seeds": runs, "scenarios": [SCENARIO],
             "set": {"duration_s": duration_s}}
 
 
@@ -27,7 +30,8 @@ def runs_per_second(workers: int, runs: int, duration_s: float) -> float:
     with tempfile.TemporaryDirectory(prefix="occsim_bench_batch_") as tmp:
         experiment = parse_experiment(bench_grid(runs, duration_s), Path(tmp) / "bench_batch.toml")
         with ProcessRunner(workers) as runner:
-            runner.warm_up()
+            # the same network and planner as the grid, a seed outside it
+            runner.warm_up(RunSpec(SCENARIO, PlannerKind.NAIVE, 10_000, (("duration_s", 1.0),), SCENARIO))
             t0 = time.perf_counter()
             result = run_batch(experiment, Path(tmp) / "out", runner, progress=False, table_interval_s=1.0)
             elapsed = time.perf_counter() - t0

@@ -59,10 +59,10 @@ class DaskRunner:
     def workers(self) -> int:
         return len(self._client.scheduler_info().get("workers", {}))
 
-    def warm_up(self) -> None:
+    def warm_up(self, spec: RunSpec | None = None) -> None:
         from occsim.experiments.worker import warm_up
 
-        self._client.run(warm_up)
+        self._client.run(warm_up, spec)
 
     def run(self, specs: list[RunSpec]) -> Iterator[RunOutcome]:
         """Yield one outcome per spec, in completion order."""

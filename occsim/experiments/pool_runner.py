@@ -63,10 +63,11 @@ class ProcessRunner:
         return ProcessPoolExecutor(max_workers=self.workers, mp_context=mp.get_context("spawn"),
                                    initializer=exit_with_parent, initargs=(os.getpid(),))
 
-    def warm_up(self) -> None:
-        """Start every worker and run a tiny episode there, so later timings exclude start-up.
-        (Each warm-up is slow when cold, so concurrent ones land on different workers.)"""
-        futures = [self._pool.submit(warm_up) for _ in range(self.workers)]
+    def warm_up(self, spec: RunSpec | None = None) -> None:
+        """Start every worker and run a short episode (``spec``) there, so later timings
+        exclude start-up. (A cold warm-up takes seconds, so concurrent ones land on different
+        workers.)"""
+        futures = [self._pool.submit(warm_up, spec) for _ in range(self.workers)]
         for f in futures:
             f.result()
 

@@ -67,9 +67,10 @@ def execute(spec: RunSpec) -> RunOutcome:
     return RunOutcome(row, result.trace if spec.keep_trace else None, result.scene if spec.keep_scene else None)
 
 
-def warm_up(episode: bool = True) -> int:
-    """Import what a run needs and (with ``episode``) run a 0.5 s episode, so that later
-    timings exclude process start-up and the loading of compiled kernels. Returns the pid."""
+def warm_up(spec: RunSpec | None = None) -> int:
+    """Import what a run needs and run ``spec`` (default: 0.5 s of the summit), so that later
+    timings exclude process start-up, compiled-kernel loading and network parsing.
+    Returns the pid."""
     import os
 
     import occsim.experiments.episode  # noqa: F401
@@ -79,6 +80,5 @@ def warm_up(episode: bool = True) -> int:
     sumo_home()
     import libsumo  # noqa: F401
 
-    if episode:
-        execute(RunSpec("summit", PlannerKind.NAIVE, 0, (("duration_s", 0.5),), "summit"))
+    execute(spec or RunSpec("summit", PlannerKind.NAIVE, 0, (("duration_s", 0.5),), "summit"))
     return os.getpid()

@@ -334,7 +334,8 @@ P_MIN_DV = 23       # smallest box width in speed [m/s]
 P_MAX_BOXES = 24    # box budget per PlanSafe call
 P_MAX_DEPTH = 25    # refinement depth
 P_OPEN_REAR_T = 26  # how long vehicles entering at an open rear are considered [s]
-N_PARAMS = 27
+P_FOLLOW_DELAY = 27  # how late a follower may start braking (rule applied at harness ticks) [s]
+N_PARAMS = 28
 
 # grid vector layout (GameKernelContext.grid)
 G_S0 = 0
@@ -951,7 +952,20 @@ def dmax_(v, t, a, V):
 
 
 @njit(cache=True)
-def box_danger_path(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_slot,
+def follow_reach(u, tau, a, d, V, delay):
+    """Displacement after tau of a follower at speed u that may go on accelerating for
+    ``delay`` before it brakes at d (tau = inf: its stopping distance) [m]."""
+    if tau <= delay:
+        return dmax_(u, tau, a, V)
+    x1 = dmax_(u, delay, a, V)
+    u1 = min(V, u + a * delay)
+    if tau == INF:
+        return x1 + u1 * u1 / (2.0 * d)
+    return x1 + dmin_(u1, tau - delay, d)
+
+
+@njit(cache=True)
+def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_slot,
                     mi, WIN, OLO, OHI, OPR, OCE, EP, r, pth, p_lo, p_hi, v_lo, v_hi, plen):
     """Can some pursuer with rear in [p_lo, p_hi] on the path's first lane, speed in
     [v_lo, v_hi], body length plen, driving along path ``pth``, touch rollout r?
@@ -1022,9 +1036,9 @@ def box_danger_path(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_slot,
             A = lo + off
             B = hi + off + plen
             if EP[0, q] > 0.0:
-                F = EP[2, q] + dmin_(EP[3, q], t1 - EP[1, q], d)
+                F = EP[2, q] + follow_reach(EP[3, q], t1 - EP[1, q], a, d, V, delay)
                 if EP[4, q] > 0.0:
-                    F = max(F, off + dmin_(EP[5, q], t1 - EP[1, q], d))
+                    F = max(F, off + follow_reach(EP[5, q], t1 - EP[1, q], a, d, V, delay))
                 if F >= A:
                     return True
             elif xlo0 <= B and Xup1 >= A:
@@ -1050,17 +1064,17 @@ def box_danger_path(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_slot,
         B = hi + off + plen
         if lane_slot[j] >= 0 and OPR[r, j, nf] == 1:
             if EP[0, q] > 0.0:
-                F = EP[2, q] + EP[3, q] * EP[3, q] / (2 * d)
+                F = EP[2, q] + follow_reach(EP[3, q], INF, a, d, V, delay)
                 if EP[4, q] > 0.0:
-                    F = max(F, off + EP[5, q] * EP[5, q] / (2 * d))
+                    F = max(F, off + follow_reach(EP[5, q], INF, a, d, V, delay))
                 if F >= A:
                     return True
                 continue
             if Xupf < A:
-                F = Xupf + uf * uf / (2 * d)
+                F = Xupf + follow_reach(uf, INF, a, d, V, delay)
                 if xlo_f < off:
                     u2 = min(V, math.sqrt(v_hi * v_hi + 2 * a * max(0.0, off - x0lo)))
-                    F = max(F, off + u2 * u2 / (2 * d))
+                    F = max(F, off + follow_reach(u2, INF, a, d, V, delay))
                 if F >= A:
                     return True
                 continue
@@ -1070,11 +1084,11 @@ def box_danger_path(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_slot,
 
 
 @njit(cache=True)
-def box_danger(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+def box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                mi, WIN, OLO, OHI, OPR, OCE, EP, r, k0, p_lo, p_hi, v_lo, v_hi, plen):
     """Some pursuer of the box on lane k0 can touch rollout r along some path."""
     for pth in range(lane_path0[k0], lane_path0[k0 + 1]):
-        if box_danger_path(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_slot,
+        if box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_slot,
                            mi, WIN, OLO, OHI, OPR, OCE, EP, r, pth, p_lo, p_hi, v_lo, v_hi, plen):
             return True
     return False
@@ -1104,6 +1118,7 @@ def shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
+    delay = fp[P_FOLLOW_DELAY]
     stk[0, 0] = p_lo
     stk[0, 1] = p_hi
     stk[0, 2] = v_lo
@@ -1123,14 +1138,14 @@ def shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_
         covered = False
         last = last_good[0]
         if last >= 0 and last < n_roll and mi[last, 0] == ST_FEASIBLE:
-            if not box_danger(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+            if not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                               mi, WIN, OLO, OHI, OPR, OCE, EP, last, k0, b0, b1, c0, c1, plen):
                 covered = True
         if not covered:
             for r in range(n_roll):
                 if r == last or mi[r, 0] != ST_FEASIBLE:
                     continue
-                if not box_danger(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+                if not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                                   mi, WIN, OLO, OHI, OPR, OCE, EP, r, k0, b0, b1, c0, c1, plen):
                     covered = True
                     last_good[0] = r
@@ -1256,6 +1271,7 @@ def closed_loop_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon,
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
+    delay = fp[P_FOLLOW_DELAY]
     path_lane = C.path_lane
     path_off = C.path_off
     path_n = C.path_n
@@ -1276,13 +1292,13 @@ def closed_loop_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon,
         covers[r] = 0
         if mi[r, 0] != ST_FEASIBLE:
             continue
-        if pk < 0 or not box_danger(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+        if pk < 0 or not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                                     mi, WIN, OLO, OHI, OPR, OCE, EP, r, pk, p_rear, p_rear, p_v, p_v, p_len):
             escapes[r] = 1
         for i in range(n_sh):
             nb = shadow_boxes(fp, lane_vmax, sh_lane[i], sh_lo[i], sh_hi[i], sh_vhi[i], sh_open[i], boxes)
             for b in range(nb):
-                if not box_danger(dt, a, d, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+                if not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                                   mi, WIN, OLO, OHI, OPR, OCE, EP, r, sh_lane[i], boxes[b, 0], boxes[b, 1],
                                   boxes[b, 2], boxes[b, 3], fp[P_L_MIN]):
                     covers[r] += 1
@@ -1299,7 +1315,7 @@ def point_danger_kernel(C, W, n_roll, k, rear, speed, plen, out):
             if mi[r, 0] != ST_FEASIBLE:
                 out[r, i] = 1
             else:
-                out[r, i] = 1 if box_danger(fp[P_DT], fp[P_A_ODD], fp[P_D_ODD], C.path_lane, C.path_off,
+                out[r, i] = 1 if box_danger(fp[P_DT], fp[P_A_ODD], fp[P_D_ODD], fp[P_FOLLOW_DELAY], C.path_lane, C.path_off,
                                             C.path_n, C.path_vcap, C.lane_path0, C.lane_slot, mi, W.WIN,
                                             W.OCC_LO, W.OCC_HI, W.OCC_PRES, W.OCC_CERT, W.EP, r, k,
                                             rear[i], rear[i], speed[i], speed[i], plen) else 0

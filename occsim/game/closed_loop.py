@@ -119,6 +119,7 @@ class GameContext:
         fp[K.P_SPLIT_P], fp[K.P_SPLIT_V] = danger.split_p, danger.split_v
         fp[K.P_MIN_DP], fp[K.P_MIN_DV] = danger.min_dp, danger.min_dv
         fp[K.P_MAX_BOXES], fp[K.P_MAX_DEPTH], fp[K.P_OPEN_REAR_T] = danger.max_boxes, danger.max_depth, t_total
+        fp[K.P_FOLLOW_DELAY] = danger.follower_delay
         acc = np.array([limits.a_lon_min, limits.a_lon_min / 2, 0.0, limits.a_lon_max])
         kc = K.KernelArrays(
             fp=fp, grid=grid.as_vector(), acc=acc,

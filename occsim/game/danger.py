@@ -15,7 +15,9 @@ pursuer of the box on that path is behind the ego's rear there, a pursuer whose 
 that lane brakes so as not to run into the ego; it collides only if braking at d_max from the
 moment the ego was there cannot avoid it (bounded by the foremost, fastest state of the box at
 that moment, and, for pursuers entering the lane later, by braking from the lane start at the
-fastest speed they can have there). The rule ends when the ego leaves the lane. A longer
+fastest speed they can have there), after a reaction delay (``DangerParams.follower_delay``,
+one simulation tick) during which it may still accelerate. The rule ends when the ego leaves
+the lane. A longer
 vehicle is the union of l_min-long ones moving together, so boxes use l_min.
 
 After the rollout the ego stands still in Ω for ever: any pursuer not yet past its final
@@ -48,6 +50,9 @@ class DangerParams:
         min_dv: boxes narrower than this in speed are not split further [m/s].
         max_boxes: boxes examined per PlanSafe call before giving up (answer: unsafe).
         max_depth: bisection depth limit.
+        follower_delay: how long after the ego is in its lane ahead of it a follower may still
+            accelerate before braking [s]: the rule is applied at simulation ticks (0.1 s),
+            so a follower may notice one tick late.
     """
 
     split_p: float = 2.0
@@ -56,6 +61,7 @@ class DangerParams:
     min_dv: float = 0.25
     max_boxes: int = 400
     max_depth: int = 14
+    follower_delay: float = 0.1
 
 
 @dataclass(frozen=True)
@@ -166,11 +172,20 @@ def _dmax(v, t, a, V):
     return v * t + 0.5 * a * t * t if t <= t1 else v * t1 + 0.5 * a * t1 * t1 + V * (t - t1)
 
 
+def _follow(u, tau, a, d, V, delay):
+    """Follower displacement: free for ``delay``, then braking (tau = inf: until it stops)."""
+    if tau <= delay:
+        return _dmax(u, tau, a, V)
+    x1, u1 = _dmax(u, delay, a, V), min(V, u + a * delay)
+    return x1 + (u1 * u1 / (2 * d) if math.isinf(tau) else _dmin(u1, tau - delay, d))
+
+
 def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: float, p_hi: float,
                          v_lo: float, v_hi: float, length: float) -> bool:
     """Plain-Python version of the kernel's box test for rollout r (same model, written as
     'enumerate paths, then walk the steps with a per-lane follower record')."""
     dt, a, d = ctx.manoeuvres.dt, ctx.odd.a_max, ctx.odd.d_max
+    delay = ctx.danger.follower_delay
     nf = int(occ.n_steps[r]) - 1
     for path in ctx.paths_of(lane):
         V = max(max(ctx.lane_vmax[j] for j, _ in path), v_hi)
@@ -203,9 +218,9 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
                     continue
                 if q in follow:
                     te, xe, ue, ent, uent = follow[q]
-                    reach = xe + _dmin(ue, t1 - te, d)
+                    reach = xe + _follow(ue, t1 - te, a, d, V, delay)
                     if ent:
-                        reach = max(reach, off + _dmin(uent, t1 - te, d))
+                        reach = max(reach, off + _follow(uent, t1 - te, a, d, V, delay))
                     if reach >= lo_ + off:
                         return True
                 elif lo_front <= hi_ + off + length and up1 >= lo_ + off:
@@ -219,17 +234,17 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
             if ctx.lane_slot[j] >= 0 and occ.present[r, j, nf]:
                 if q in follow:
                     te, xe, ue, ent, uent = follow[q]
-                    reach = xe + ue ** 2 / (2 * d)
+                    reach = xe + _follow(ue, math.inf, a, d, V, delay)
                     if ent:
-                        reach = max(reach, off + uent ** 2 / (2 * d))
+                        reach = max(reach, off + _follow(uent, math.inf, a, d, V, delay))
                     if reach >= lo_ + off:
                         return True
                     continue
                 if upf < lo_ + off:
-                    reach = upf + min(V, v_hi + a * tf) ** 2 / (2 * d)
+                    reach = upf + _follow(min(V, v_hi + a * tf), math.inf, a, d, V, delay)
                     if f_lo + _dmin(v_lo, tf, d) < off:
                         u2 = min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo)))
-                        reach = max(reach, off + u2 ** 2 / (2 * d))
+                        reach = max(reach, off + _follow(u2, math.inf, a, d, V, delay))
                     if reach >= lo_ + off:
                         return True
                     continue
@@ -244,6 +259,7 @@ def box_danger(ctx, r: int, lane: int, p_lo: float, p_hi: float, v_lo: float, v_
     (the workspace of ``ctx`` holds it): can some pursuer of the box catch the rollout?"""
     a, w = ctx.arrays, ctx.work_arrays
     return bool(K.box_danger(float(a.fp[K.P_DT]), float(a.fp[K.P_A_ODD]), float(a.fp[K.P_D_ODD]),
+                             float(a.fp[K.P_FOLLOW_DELAY]),
                              a.path_lane, a.path_off, a.path_n, a.path_vcap, a.lane_path0, a.lane_slot,
                              w.mi, w.WIN, w.OCC_LO, w.OCC_HI, w.OCC_PRES, w.OCC_CERT, w.EP, int(r), int(lane),
                              float(p_lo), float(p_hi), float(v_lo), float(v_hi), float(length)))

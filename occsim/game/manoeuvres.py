@@ -192,34 +192,29 @@ class Rollouts:
     @property
     def feasible(self) -> np.ndarray:
         """(M,) True for kept rollouts (duplicates of an earlier one are not counted)."""
-        return self.status == RolloutStatus.FEASIBLE
+        return self.status == int(RolloutStatus.FEASIBLE)
 
     def progress(self) -> np.ndarray:
         """(M,) where each rollout finally stops [m] (-inf for rejected ones)."""
         out = np.full(len(self), -np.inf)
-        for m in range(len(self)):
-            if self.status[m] in (RolloutStatus.FEASIBLE, RolloutStatus.DUPLICATE):
-                out[m] = self.s[m, self.n_steps[m] - 1]
+        kept = (self.status == int(RolloutStatus.FEASIBLE)) | (self.status == int(RolloutStatus.DUPLICATE))
+        rows = np.nonzero(kept)[0]
+        out[rows] = self.s[rows, self.n_steps[rows] - 1]
         return out
 
 
 def rollouts_from_work(ego: EgoState, work, n: int, limits: EgoLimits, v_cap: float, dt: float,
                        v_lat_eps: float = 1e-3) -> Rollouts:
     """Copy the kernel workspace into a Rollouts (the first n rollouts)."""
-    mi, mf = work.mi[:n], work.mf[:n]
+    mi, mf = work.mi[:n].copy(), work.mf[:n].tolist()
     N = work.S.shape[1]
-    idx = np.arange(N)
-    mask = idx[None, :] < mi[:, 1:2]
+    mask = np.arange(N)[None, :] < mi[:, 1:2]
     arr = [np.where(mask, a[:n], np.nan) for a in (work.S, work.L, work.VLON, work.VLAT)]
-    mans = []
-    for m in range(n):
-        lat = mi[m, 4] == 1
-        t_om = mi[m, 2] * dt if mi[m, 2] >= 0 else np.nan
-        v0 = ego.v_lat if abs(ego.v_lat) > v_lat_eps else 0.0
-        mans.append(Manoeuvre(longitudinal=LONGITUDINALS[mi[m, 3]], a_lon=float(mf[m, 0]),
-                              l_target=float(mf[m, 1]), lat_delay=float(mf[m, 2]),
-                              lat_duration=float(mf[m, 3]) if lat else 0.0,
-                              v_lat_start=v0, t_omega=t_om, a_tail=limits.a_lon_min, v_cap=v_cap))
+    v0 = ego.v_lat if abs(ego.v_lat) > v_lat_eps else 0.0
+    mans = [Manoeuvre(longitudinal=LONGITUDINALS[a_idx], a_lon=f[0], l_target=f[1], lat_delay=f[2],
+                      lat_duration=f[3] if lat == 1 else 0.0, v_lat_start=v0,
+                      t_omega=om * dt if om >= 0 else np.nan, a_tail=limits.a_lon_min, v_cap=v_cap)
+            for (om, a_idx, lat), f in zip(mi[:, [2, 3, 4]].tolist(), mf)]
     return Rollouts(ego=ego, manoeuvres=tuple(mans), status=mi[:, 0].copy(), s=arr[0], l=arr[1],
                     v_lon=arr[2], v_lat=arr[3], n_steps=mi[:, 1].copy(), omega_step=mi[:, 2].copy(), dt=dt)
 

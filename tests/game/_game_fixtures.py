@@ -126,14 +126,13 @@ def bang_bang_strategies(t: np.ndarray, a_max: float, d_max: float, switches: np
 
 def random_strategies(rng, n: int, t: np.ndarray, a_max: float, d_max: float) -> np.ndarray:
     """(n, T) piecewise-constant accelerations with random holds of 0.2-2 s."""
-    out = np.zeros((n, len(t)))
-    for i in range(n):
-        k = 0
-        while k < len(t):
-            hold = max(1, int(rng.uniform(0.2, 2.0) / (t[1] - t[0])))
-            out[i, k:k + hold] = rng.uniform(-d_max, a_max)
-            k += hold
-    return out
+    dt = t[1] - t[0]
+    n_seg = int(np.ceil(t[-1] / 0.2)) + 1
+    ends = np.cumsum(rng.uniform(0.2, 2.0, (n, n_seg)), axis=1)          # segment end times
+    seg = (t[None, :, None] >= ends[:, None, :]).sum(axis=2)              # segment of each time
+    level = rng.uniform(-d_max, a_max, (n, n_seg + 1))
+    assert dt > 0
+    return np.take_along_axis(level, seg, axis=1)
 
 
 def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank, pid: np.ndarray,
@@ -145,11 +144,12 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     Pair i: the ego from ego0[i] executing man[i] (a Manoeuvre, closed form) until t_end[i];
     a pursuer on path pid[i] of ``bank`` with front at front0[i], speed v0[i], body
     length/width, speed cap vcap[i]; strategies accel[i] (S, T), sampled every dt. The
-    follower rule is applied as the harness must: while the pursuer's front is in one of the
-    ego's route lanes, the ego's centre lies within that lane's half width plus half its own
-    width, and the ego's rearmost corner is ahead of the pursuer's front, the pursuer brakes at
-    d_max whenever going on would leave it unable to stop behind the ego ("as_needed"), or at
-    once ("always"). Returns (N, S): the footprints overlapped at some sample time.
+    follower rule of DESIGN §1: while the pursuer's front is in one of the ego's route lanes,
+    the ego's centre lies within that lane's half width plus half its own width, and the ego's
+    rearmost corner is ahead of the pursuer's front, the pursuer brakes at d_max whenever going
+    on for a step would leave it unable to stop before the ego's own stopping point at d_max
+    ("as_needed", the most adversarial follower), or at once ("always"). Returns (N, S): the
+    footprints overlapped at some sample time.
     """
     lim: EgoLimits = ctx.limits
     d = ctx.odd.d_max
@@ -198,8 +198,10 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
         if follower == "always":
             brake = duty
         else:
-            gap_next = gap - 0.5 * (v + v_next) * dt + ve * dt
-            brake = duty & (gap_next + ve ** 2 / (2 * d) <= v_next ** 2 / (2 * d) + 0.05)
+            # going on for a step must leave the follower able to stop before the point where
+            # the ego would stop braking at d_max from now (that point never moves back)
+            stop_p = 0.5 * (v + v_next) * dt + v_next ** 2 / (2 * d)
+            brake = duty & (stop_p >= gap + ve ** 2 / (2 * d) - 0.05)
         v_new = np.where(brake, np.maximum(v - d * dt, 0.0), v_next)
         x = x + 0.5 * (v + v_new) * dt
         v = v_new

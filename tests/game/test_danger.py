@@ -53,15 +53,19 @@ def test_summit_stopped_vehicle_ahead_is_the_stopping_distance(v, s):
 @pytest.mark.parametrize("v_ego,v_follow", [(10.0, 20.0), (20.0, 30.0), (0.0, 15.0), (25.0, 10.0)])
 def test_summit_follower_behind_braking_ego(v_ego, v_follow):
     """Follower rule: a hidden vehicle behind in the ego's lane brakes with the ego; it can hit
-    it only if (v_f^2 - v_e^2) / (2 * 8) exceeds the gap (both stop at 8 m/s^2)."""
+    it only if (v_f^2 - v_e^2) / (2 * 8) exceeds the gap (both stop at 8 m/s^2), plus what it
+    covers in the follower reaction delay (one tick, during which it may still accelerate)."""
     ctx = context("summit")
     k = ctx.graph.index("E0_0")
     s = 300.0
     g = np.arange(0.0, 60.0, 0.01)
     d = danger_zone(EgoState(s, 0.0, v_ego), None, ctx, k, s - 2.25 - g - L_MIN, np.full_like(g, v_follow), L_MIN)
     need = max(0.0, (v_follow ** 2 - v_ego ** 2) / 16)
+    dly = ctx.danger.follower_delay
+    u1 = min(30.0, v_follow + 4.0 * dly)
+    need_late = max(0.0, _dmax(v_follow, dly, 30.0) + u1 ** 2 / 16 - v_ego ** 2 / 16)
     # the step bound compares the follower at a step's end with the ego at its start
-    assert need - 1e-9 <= _threshold(d, g) <= need + 0.5 + ctx.grid.ds + v_follow * ctx.manoeuvres.dt
+    assert need - 1e-9 <= _threshold(d, g) <= need_late + 0.5 + ctx.grid.ds + v_follow * ctx.manoeuvres.dt
 
 
 # ------------------------------------------------------------------ T junction

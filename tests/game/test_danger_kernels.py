@@ -1,0 +1,76 @@
+"""The danger kernel against its plain-Python reference, and the box test's meaning."""
+
+import numpy as np
+
+from _game_fixtures import context
+from occsim.game.danger import box_danger, box_danger_reference, rollout_occupancy
+from occsim.game.ego import EgoState
+from occsim.game.observed import Observed
+
+L_MIN = 3.0
+
+
+def _states(rng, scene, n):
+    ctx = context(scene)
+    for _ in range(n):
+        if scene == "overtake":
+            ego = EgoState(float(rng.uniform(100, 1500)), float(rng.choice([0.0, 3.5, 1.5])), float(rng.uniform(4, 20)),
+                           float(rng.choice([0.0, -1.0, 1.0])))
+            obs = Observed.on_lanes(ctx.graph, ["t"], [ctx.graph.index("E0_0")], [ego.s + rng.uniform(-20, 30)],
+                                    [12.0], [12.0], [2.5]) if rng.random() < 0.5 else None
+        else:
+            ego = EgoState(float(rng.uniform(20, ctx.route.length - 60)), 0.0, float(rng.uniform(0, ctx.v_cap)))
+            obs = None
+        yield ctx, ego, obs
+
+
+def _random_box(rng, ctx, k, ego):
+    length = float(ctx.graph.length[k])
+    centre = rng.uniform(-30, length)
+    w = rng.choice([0.0, rng.uniform(0, 3), rng.uniform(0, 40)])
+    v0 = rng.uniform(0, ctx.lane_vmax[k])
+    dv = rng.choice([0.0, rng.uniform(0, ctx.lane_vmax[k] - v0)])
+    return centre, centre + w, v0, v0 + dv
+
+
+def test_kernel_agrees_with_reference():
+    """Same verdict on >= 3000 random (ego state, rollout, lane, box) cases in all scenes."""
+    rng = np.random.default_rng(21)
+    n = n_danger = 0
+    for scene in ("summit", "junction", "overtake"):
+        for ctx, ego, obs in _states(rng, scene, 30):
+            ro, occ = rollout_occupancy(ego, obs, ctx)
+            for m in np.nonzero(ro.feasible)[0]:
+                for _ in range(25):
+                    k = int(rng.integers(len(ctx.graph)))
+                    box = _random_box(rng, ctx, k, ego)
+                    fast = box_danger(ctx, m, k, *box, L_MIN)
+                    ref = box_danger_reference(ctx, occ, m, k, *box, L_MIN)
+                    assert fast == ref, (scene, ego, m, k, box)
+                    n += 1
+                    n_danger += fast
+    assert n >= 3000 and 0.05 * n < n_danger < 0.95 * n
+
+
+def test_box_is_dangerous_when_any_state_inside_is():
+    """A box's verdict covers its states: if a point state inside is dangerous, so is the box;
+    and splitting never turns a safe box dangerous."""
+    rng = np.random.default_rng(22)
+    n_boxes = 0
+    for scene in ("summit", "junction", "overtake"):
+        for ctx, ego, obs in _states(rng, scene, 15):
+            ro, occ = rollout_occupancy(ego, obs, ctx)
+            for m in np.nonzero(ro.feasible)[0]:
+                for _ in range(10):
+                    k = int(rng.integers(len(ctx.graph)))
+                    p0, p1, v0, v1 = _random_box(rng, ctx, k, ego)
+                    whole = box_danger(ctx, m, k, p0, p1, v0, v1, L_MIN)
+                    pts = [(rng.uniform(p0, p1), rng.uniform(v0, v1)) for _ in range(12)] + [(p0, v0), (p1, v1)]
+                    if any(box_danger(ctx, m, k, p, p, v, v, L_MIN) for p, v in pts):
+                        assert whole
+                    if not whole:
+                        pm, vm = 0.5 * (p0 + p1), 0.5 * (v0 + v1)
+                        for sub in ((p0, pm, v0, vm), (pm, p1, vm, v1), (p0, p1, v0, vm)):
+                            assert not box_danger(ctx, m, k, *sub, L_MIN)
+                    n_boxes += 1
+    assert n_boxes > 500

@@ -55,7 +55,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     experiment = load_experiment(args.experiment)  # the whole grid is validated before any run
     runner = _runner_factory(args)()
     out = Path(args.out) if args.out else Path("results") / experiment.name
-    result = run_batch(experiment, out, runner, retry_errors=args.retry_errors, progress=not args.no_progress)
+    result = run_batch(experiment, out, runner, retry_errors=args.retry_errors, fresh=args.fresh,
+                       progress=not args.no_progress)
     print(f"{experiment.name}: {len(result.table)} runs ({result.executed} run now, {result.skipped} already done), "
           f"{result.errors} errors -> {out / RUNS_TABLE}")
     if result.errors:
@@ -95,7 +96,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     result = run_paper(_runner_factory(args)(), Path(args.out) if args.out else DEFAULT_OUT,
                        Path(args.experiment) if args.experiment else PAPER_TOML,
                        None if args.no_sweep else SWEEP_TOML,
-                       progress=not args.no_progress, animate=not args.no_animation)
+                       progress=not args.no_progress, animate=not args.no_animation, fresh=args.fresh)
     main_batch = result.batches[0]
     print(f"paper: {len(main_batch.table)} runs, {main_batch.errors} errors; "
           f"{len(result.figures)} figures -> {result.out_dir / 'README.md'}")
@@ -109,6 +110,8 @@ def _add_runner_options(p: argparse.ArgumentParser) -> None:
     where.add_argument("--workers", type=int, help="local worker processes (default: 2, one SUMO each)")
     where.add_argument("--dask", metavar="ADDRESS", help="Dask scheduler address, or 'local' for a local cluster")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--fresh", action="store_true",
+                   help="run everything again, ignoring earlier results in the folder (after code changes)")
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:

@@ -2,7 +2,8 @@
 
 Layout of the output folder::
 
-    DIR/journal.jsonl      one fsync'd JSON line per finished run (the durable record)
+    DIR/journal.jsonl      one fsync'd JSON line per finished run (the durable record;
+                           ``fresh`` moves it to journal.prev.jsonl)
     DIR/runs.parquet       one row per run of the grid, rewritten atomically as rows arrive
     DIR/traces/<id>.parquet  kept traces (``traces = ...`` in the experiment)
     DIR/traces/<id>.scene.parquet  other vehicles' poses of the runs to animate
@@ -71,13 +72,14 @@ def _remove_stale_temporaries(out_dir: Path) -> None:
 
 
 def missing_runs(experiment: Experiment, done: dict[str, dict], out_dir: Path, retry_errors: bool) -> list[RunSpec]:
-    """Runs of the grid with no journalled row, an error row (if retrying), or a kept trace or
-    scene that has gone missing."""
+    """Runs of the grid with no journalled row, a stale one (the scenario or its SUMO files
+    changed since), an error row (if retrying), or a kept trace or scene gone missing."""
     out = []
     for run in experiment.runs:
         row = done.get(run.run_id)
         ok = row is not None and row.get("status") == STATUS_OK
-        if row is None or (retry_errors and not ok):
+        stale = row is not None and row.get("scenario_digest") != run.digest
+        if row is None or stale or (retry_errors and not ok):
             out.append(run)
         elif ok and ((run.keep_trace and not trace_path(out_dir, run.run_id).exists())
                      or (run.keep_scene and not scene_path(out_dir, run.run_id).exists())):
@@ -132,22 +134,26 @@ def _progress(total: int, initial: int, name: str, enabled: bool):
                 smoothing=0.1)
 
 
-def run_batch(experiment: Experiment, out_dir: Path, runner, *, retry_errors: bool = False,
+def run_batch(experiment: Experiment, out_dir: Path, runner, *, retry_errors: bool = False, fresh: bool = False,
               progress: bool = True, table_interval_s: float = 1.0) -> BatchResult:
     """Run the experiment's missing runs on ``runner`` (a ``ProcessRunner`` or ``DaskRunner``;
-    it is entered only if there is something to run, and may already be open)."""
+    it is entered only if there is something to run, and may already be open). ``fresh``
+    runs everything again (for code changes the scenario digest cannot see)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     with exclusive(out_dir):
-        return _run_locked(experiment, out_dir, runner, retry_errors, progress, table_interval_s)
+        return _run_locked(experiment, out_dir, runner, retry_errors, fresh, progress, table_interval_s)
 
 
-def _run_locked(experiment: Experiment, out_dir: Path, runner, retry_errors: bool, progress: bool,
+def _run_locked(experiment: Experiment, out_dir: Path, runner, retry_errors: bool, fresh: bool, progress: bool,
                 table_interval_s: float) -> BatchResult:
     _remove_stale_temporaries(out_dir)
     if experiment.source.exists():
         atomic_write_bytes(out_dir / "experiment.toml", experiment.source.read_bytes())
     grid_ids = {r.run_id for r in experiment.runs}
+    if fresh and (out_dir / JOURNAL).exists():
+        # set aside, so that a fresh batch killed half-way cannot resume from the old rows
+        os.replace(out_dir / JOURNAL, out_dir / "journal.prev.jsonl")
     rows = {k: v for k, v in read_journal(out_dir / JOURNAL).items() if k in grid_ids}
     todo = missing_runs(experiment, rows, out_dir, retry_errors)
     skipped = len(experiment.runs) - len(todo)

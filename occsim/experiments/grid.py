@@ -28,6 +28,8 @@ flattened back). Precedence: top-level ``set`` < entry ``set`` < sweep value.
 from __future__ import annotations
 
 import copy
+import dataclasses
+import functools
 import hashlib
 import itertools
 import json
@@ -69,6 +71,8 @@ class RunSpec:
         keep_trace: whether the worker returns the trace.
         scenario_name, variant: the loaded scenario's own name and variant label.
         keep_scene: whether the worker also returns every other vehicle's poses (animations).
+        digest: fingerprint of what the run simulates (the loaded scenario and the contents of
+            its SUMO files); a journalled row with another digest is stale.
     """
 
     scenario: str
@@ -80,6 +84,7 @@ class RunSpec:
     scenario_name: str = ""
     variant: str = ""
     keep_scene: bool = False
+    digest: str = ""
 
     @property
     def run_id(self) -> str:
@@ -137,6 +142,24 @@ def load_scenario_values(spec: str, overrides: tuple[tuple[str, Any], ...] | lis
     scenario = build_scenario(raw, source, name)
     check_against_network(scenario)
     return scenario
+
+
+@functools.lru_cache(maxsize=64)
+def _file_digest(path: Path, mtime_ns: int, size: int) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def scenario_digest(scenario: Scenario) -> str:
+    """16 hex digits over the scenario's fields and its network, additional and route files'
+    bytes: a changed network or scenario file changes it, a moved checkout does not."""
+    fields = dataclasses.asdict(scenario)
+    fields.pop("source", None)
+    files = [Path(p) for p in (scenario.net_file, *scenario.additional_files, *scenario.route_files)]
+    for key in ("net_file", "additional_files", "route_files"):
+        fields.pop(key)
+    contents = [_file_digest(p, p.stat().st_mtime_ns, p.stat().st_size) for p in files]
+    text = json.dumps([fields, contents], sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def _seeds(value: Any, where: str) -> tuple[int, ...]:
@@ -234,13 +257,15 @@ def parse_experiment(raw: dict, source: Path) -> Experiment:
             overrides = tuple(sorted(values.items()))
             try:
                 loaded = load_scenario_values(path, overrides)
+                digest = scenario_digest(loaded)
             except OccsimInputError as exc:
                 shown = "; ".join(f"{k}={json.dumps(v)}" for k, v in overrides)
                 raise OccsimInputError(f"{ctx}{' with ' + shown if shown else ''}: {exc}") from None
             for planner in e_planners:
                 for k, seed in enumerate(e_seeds):
                     keep = traces is TracePolicy.ALL or (traces is TracePolicy.FIRST_SEED and k == 0)
-                    run = RunSpec(spec, planner, int(seed), overrides, path, keep, loaded.name, loaded.variant)
+                    run = RunSpec(spec, planner, int(seed), overrides, path, keep, loaded.name, loaded.variant,
+                                  digest=digest)
                     runs.setdefault(run.run_id, run)
     animate = raw.get("animate", [])
     named = {r.scenario for r in runs.values()}

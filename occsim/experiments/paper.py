@@ -127,7 +127,8 @@ def readme_text(experiment: Experiment, batch: BatchResult, summary: pd.DataFram
 
 
 def run_paper(runner, out_dir: Path = DEFAULT_OUT, experiment_path: Path = PAPER_TOML,
-              sweep_path: Path | None = SWEEP_TOML, *, progress: bool = True, animate: bool = True) -> PaperResult:
+              sweep_path: Path | None = SWEEP_TOML, *, progress: bool = True, animate: bool = True,
+              fresh: bool = False) -> PaperResult:
     """Runs the paper experiment (and the density sweep) and writes everything. Error rows
     from an earlier invocation are retried, so results appear as soon as a planner lands.
 
@@ -136,11 +137,12 @@ def run_paper(runner, out_dir: Path = DEFAULT_OUT, experiment_path: Path = PAPER
     experiment = load_experiment(experiment_path)
     sweep_exp = load_experiment(sweep_path) if sweep_path is not None else None
     with runner:  # one set of workers for both batches: kernels compile once per worker
-        batch = run_batch(experiment, out_dir, runner, retry_errors=True, progress=progress)
+        batch = run_batch(experiment, out_dir, runner, retry_errors=True, fresh=fresh, progress=progress)
         batches = [batch]
         sweep = None
         if sweep_exp is not None:
-            sweep = run_batch(sweep_exp, out_dir / "density_sweep", runner, retry_errors=True, progress=progress)
+            sweep = run_batch(sweep_exp, out_dir / "density_sweep", runner, retry_errors=True, fresh=fresh,
+                              progress=progress)
             batches.append(sweep)
     summary, _ = write_report(batch.table, out_dir)
     findings = findings_frame(summary)

@@ -36,7 +36,7 @@ def parameter_row(spec: RunSpec) -> dict:
     """The columns that identify a run (before any summary field)."""
     row = {"run_id": spec.run_id, "status": "", "error": "", "scenario": spec.scenario,
            "planner": spec.planner.value, "seed": spec.seed, "overrides": spec.overrides_text(),
-           "scenario_name": spec.scenario_name, "variant": spec.variant}
+           "scenario_name": spec.scenario_name, "variant": spec.variant, "scenario_digest": spec.digest}
     for key, value in spec.overrides:
         row[f"param.{key}"] = value
     return row

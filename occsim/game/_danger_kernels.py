@@ -1,8 +1,11 @@
 """numba kernels of the closed-loop game: occupancy tables, manoeuvre rollouts, danger test.
 
-Plain arrays in, plain arrays out. The slow references live beside the public wrappers
-(``occupancy.reference_interval``, ``manoeuvres.Manoeuvre.states``, ``danger.box_danger_reference``)
-and tests check that both agree. Every kernel compiles lazily on first call (cache=True).
+Plain arrays in, plain arrays out (the scenario arrays travel as one StructRef). The slow
+references live beside the public wrappers and tests check that both agree:
+``occupancy.reference_interval`` (shapely) for the tables, ``manoeuvres.Manoeuvre.states``
+(closed form) for the rollouts, ``safe_set.inv_safe_state_reference`` (shapely) for Ω and
+``danger.box_danger_reference`` (plain Python) for the danger test. Every kernel compiles
+lazily on first call (cache=True).
 """
 
 from __future__ import annotations

@@ -27,6 +27,7 @@ from occsim.road.route import Route
 
 _EMPTY = Observed.empty()
 
+
 @dataclass(frozen=True, eq=False)
 class GameContext:
     """Everything the closed-loop game needs about one scenario, computed once.
@@ -277,9 +278,12 @@ def _shadow_arrays(shadows: ShadowArrays | None):
 
 
 def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | None, ctx: GameContext) -> bool:
-    """Theorem 1 at a waypoint: True iff for every pursuer state of every shadow (each on its
-    own) some feasible manoeuvre reaches Ω uncaught. False when no manoeuvre is feasible
-    (then the ego could not even avoid the observed vehicles)."""
+    """Theorem 1 at a waypoint: True only if for every pursuer state of every shadow (each on
+    its own; ``shadows.lane`` indexes ``ctx.graph``) some feasible manoeuvre reaches Ω uncaught.
+    Sound, not exact: shadows are split into boxes of states and a box counts as escaped only
+    when one rollout escapes all of it (``DangerParams`` bound the splitting; running out of
+    budget answers False). False when no manoeuvre is feasible (the ego could not even keep
+    clear of the observed vehicles)."""
     sh = _shadow_arrays(shadows)
     return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ctx.kernel_observed(observed, ego.t), *sh,
                          float(ego.s), float(ego.l), float(ego.v_lon), float(ego.v_lat), ctx.work))

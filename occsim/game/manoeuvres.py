@@ -221,7 +221,7 @@ def rollouts_from_work(ego: EgoState, work, n: int, limits: EgoLimits, v_cap: fl
 
 def roll_out(ego: EgoState, observed, ctx) -> Rollouts:
     """Roll out the manoeuvre family from ``ego`` against ``observed`` (a GameContext ctx)."""
-    n = K.rollout_kernel(ctx.kernel, ctx.kernel_observed(observed, ego.t), ego.s, ego.l,
-                         ego.v_lon, ego.v_lat, ctx.work)
+    n = ctx.call(K.rollout_kernel, ctx.kernel, ctx.kernel_observed(observed, ego.t), float(ego.s), float(ego.l),
+                 float(ego.v_lon), float(ego.v_lat), ctx.work)
     return rollouts_from_work(ego, ctx.work_arrays, n, ctx.limits, ctx.v_cap, ctx.manoeuvres.dt,
                               ctx.manoeuvres.v_lat_eps)

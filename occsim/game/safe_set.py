@@ -189,8 +189,8 @@ def inv_safe_state(ego: EgoState, observed, ctx) -> bool:
     """InvSafeState: is the ego state in Ω given the observed vehicles (a GameContext ``ctx``)."""
     from occsim.game import _danger_kernels as K
 
-    ok, _ = K.omega_ok(ctx.kernel, ctx.kernel_observed(observed, ego.t), ego.s, ego.l,
-                       ego.v_lon, ego.v_lat, 0.0)
+    ok, _ = ctx.call(K.omega_ok, ctx.kernel, ctx.kernel_observed(observed, ego.t), float(ego.s), float(ego.l),
+                     float(ego.v_lon), float(ego.v_lat), 0.0)
     return bool(ok)
 
 

@@ -72,6 +72,11 @@ ST_DUPLICATE = 5
 
 # ---------------------------------------------------------------- geometry helpers
 
+# corner signs of a rectangle (front-left, rear-left, rear-right, front-right)
+_SA = np.array([1.0, -1.0, -1.0, 1.0])
+_SB = np.array([1.0, 1.0, -1.0, -1.0])
+
+
 @njit(cache=True)
 def _slab_u_range(u, w, h):
     """u-extent of the convex quadrilateral (u[4], w[4]) clipped to |w| <= h; (inf, -inf) if empty."""
@@ -83,7 +88,8 @@ def _slab_u_range(u, w, h):
             umax = max(umax, u[c])
     for c in range(4):
         d = (c + 1) % 4
-        for bound in (h, -h):
+        for side in range(2):
+            bound = h if side == 0 else -h
             fa = w[c] - bound
             fb = w[d] - bound
             if fa * fb < 0.0:
@@ -99,13 +105,11 @@ def _rect_in_frame(cx, cy, hd, hl, hw, ox, oy, tx, ty, u, w):
     """Corners of the rectangle (centre, heading, half sizes) in the frame (origin o, axis t)."""
     ch = math.cos(hd)
     sh = math.sin(hd)
-    k = 0
-    for a, b in ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)):
-        px = cx + a * hl * ch - b * hw * sh - ox
-        py = cy + a * hl * sh + b * hw * ch - oy
+    for k in range(4):
+        px = cx + _SA[k] * hl * ch - _SB[k] * hw * sh - ox
+        py = cy + _SA[k] * hl * sh + _SB[k] * hw * ch - oy
         u[k] = px * tx + py * ty
         w[k] = -px * ty + py * tx
-        k += 1
 
 
 @njit(cache=True)
@@ -265,12 +269,15 @@ def _obb_of_two(x0, y0, h0, x1, y1, h1, hl, hw, margin, out):
     amax = -INF
     bmin = INF
     bmax = -INF
-    for (x, y, h) in ((x0, y0, h0), (x1, y1, h1)):
+    for pose in range(2):
+        x = x0 if pose == 0 else x1
+        y = y0 if pose == 0 else y1
+        h = h0 if pose == 0 else h1
         ch = math.cos(h)
         sh = math.sin(h)
-        for sa, sb in ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)):
-            px = x + sa * hl * ch - sb * hw * sh - x0
-            py = y + sa * hl * sh + sb * hw * ch - y0
+        for q in range(4):
+            px = x + _SA[q] * hl * ch - _SB[q] * hw * sh - x0
+            py = y + _SA[q] * hl * sh + _SB[q] * hw * ch - y0
             pa = px * c + py * s
             pb = -px * s + py * c
             amin = min(amin, pa)
@@ -291,21 +298,22 @@ def obb_overlap(A, B):
     """Separating-axis test of two oriented boxes (cx, cy, heading, half_len, half_wid)."""
     dx = B[0] - A[0]
     dy = B[1] - A[1]
-    for (h, hl, hw) in ((A[2], A[3], A[4]), (B[2], B[3], B[4])):
-        for ax in range(2):
-            if ax == 0:
-                nx = math.cos(h)
-                ny = math.sin(h)
-            else:
-                nx = -math.sin(h)
-                ny = math.cos(h)
-            ra = 0.0
-            for (g, gl, gw) in ((A[2], A[3], A[4]), (B[2], B[3], B[4])):
-                ra += gl * abs(math.cos(g) * nx + math.sin(g) * ny)
-                ra += gw * abs(-math.sin(g) * nx + math.cos(g) * ny)
-            if abs(dx * nx + dy * ny) > ra:
-                return False
-    return True
+    ca, sa, cb, sb = math.cos(A[2]), math.sin(A[2]), math.cos(B[2]), math.sin(B[2])
+    overlap = True
+    for axis in range(4):
+        if axis == 0:
+            nx, ny = ca, sa
+        elif axis == 1:
+            nx, ny = -sa, ca
+        elif axis == 2:
+            nx, ny = cb, sb
+        else:
+            nx, ny = -sb, cb
+        ra = (A[3] * abs(ca * nx + sa * ny) + A[4] * abs(-sa * nx + ca * ny)
+              + B[3] * abs(cb * nx + sb * ny) + B[4] * abs(-sb * nx + cb * ny))
+        if abs(dx * nx + dy * ny) > ra:
+            overlap = False
+    return overlap
 
 
 # ---------------------------------------------------------------- kernel context
@@ -417,7 +425,8 @@ def safe_follow_gap(ve, vl, de, dl):
     if abs(de - dl) > 1e-12 and (ve - vl) / (de - dl) > 0.0:
         ts = (ve - vl) / (de - dl)
     need = 0.0
-    for t in (te, tl, ts):
+    for q in range(3):
+        t = te if q == 0 else (tl if q == 1 else ts)
         xe = ve * t - 0.5 * de * t * t if t < te else ve * ve / (2 * de)
         xl = vl * t - 0.5 * dl * t * t if t < tl else vl * vl / (2 * dl)
         need = max(need, xe - xl)
@@ -501,10 +510,9 @@ def _lat_duration(fp, s0, v0, a_eff, l0, vlat0, lt, delay):
     d = lt - l0
     # the accelerations at both ends of the cubic bound T from below (a quadratic in T each)
     T = 0.2
-    for c4, c6 in ((4.0, 6.0), (2.0, 6.0)):
+    for c4 in (4.0, 2.0):
         bv = c4 * abs(vlat0)
-        tq = (bv + math.sqrt(bv * bv + 4 * A * c6 * abs(d))) / (2 * A)
-        T = max(T, tq)
+        T = max(T, (bv + math.sqrt(bv * bv + 24.0 * A * abs(d))) / (2 * A))
     t_stop = INF
     if a_eff < 0.0:
         t_stop = v0 / -a_eff

@@ -125,6 +125,28 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_campaign(args: argparse.Namespace) -> int:
+    from occsim.experiments.campaign import CAMPAIGN_TOML, DEFAULT_OUT, report_lines, run_with_search, \
+        safe_planner_collided
+    from occsim.experiments.campaign_config import load_campaign, parse_planners, select
+
+    names = [n for item in args.scenarios for n in item.split(",") if n] if args.scenarios is not None else None
+    planners = parse_planners([p for p in args.planners.split(",") if p], "--planners") if args.planners else None
+    config = select(load_campaign(args.config or CAMPAIGN_TOML), names, episodes=args.episodes, planners=planners,
+                    seed=args.seed, falsify_iterations=args.falsify_iterations)
+    out = Path(args.out) if args.out else DEFAULT_OUT
+    result, search = run_with_search(config, out, _runner_factory(args)(), progress=not args.no_progress,
+                                     fresh=args.fresh)
+    print(result.markdown, end="")
+    if search is not None:
+        print("\nfalsification search (closest approach per scenario x planner):")
+        print(search.markdown, end="")
+    for line in report_lines(result, search):
+        print(line)
+    # a safe planner's collision is the one outcome a campaign exists to catch
+    return 1 if safe_planner_collided(result, search) else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="occsim", description="SUMO co-simulation harness for safe "
                                 "occlusion-aware driving (hybrid-game planner vs FRS baseline).")
@@ -168,6 +190,20 @@ def build_parser() -> argparse.ArgumentParser:
     pp.add_argument("--no-sweep", action="store_true", help="skip the traffic density sweep")
     pp.add_argument("--no-animation", action="store_true", help="skip the bird's-eye GIFs")
     pp.set_defaults(func=_cmd_paper)
+
+    c = sub.add_parser("campaign", help="adversarial campaign over the hidden set (+ falsification search); "
+                                        "writes DIR/campaign.parquet and DIR/failures/*.toml (resumable)")
+    c.add_argument("--config", help="campaign TOML (default experiments/campaign.toml)")
+    c.add_argument("--episodes", type=int, help="samples per scenario, each run by every planner (default 10)")
+    c.add_argument("--scenarios", nargs="+", metavar="NAME",
+                   help="scenarios of the campaign file, or any built-in or path (comma or space separated)")
+    c.add_argument("--planners", help="comma-separated planners (default hybrid,baseline,naive)")
+    c.add_argument("--seed", type=int, help="campaign seed (default 0): same seed, same samples")
+    c.add_argument("--falsify-iterations", type=int, metavar="K",
+                   help="cross-entropy search iterations per scenario x planner (default 0: no search)")
+    _add_runner_options(c)
+    c.add_argument("--out", help="output folder (default results/campaign)")
+    c.set_defaults(func=_cmd_campaign)
     return p
 
 

@@ -963,6 +963,19 @@ def dmax_(v, t, a, V):
 
 
 @njit(cache=True)
+def time_to_cover(dist, v, a, V):
+    """Earliest time full acceleration from v (capped at V) covers dist [s]."""
+    if dist <= 0.0:
+        return 0.0
+    vv = min(v, V)
+    t1 = (V - vv) / a
+    d1 = vv * t1 + 0.5 * a * t1 * t1
+    if dist <= d1:
+        return (-vv + math.sqrt(vv * vv + 2.0 * a * dist)) / a
+    return t1 + (dist - d1) / V
+
+
+@njit(cache=True)
 def follow_reach(u, tau, a, d, V, delay):
     """Displacement after tau of a follower at speed u that may go on accelerating for
     ``delay`` before it brakes at d (tau = inf: its stopping distance) [m]."""
@@ -1031,6 +1044,8 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
                         EP[3, q] = uhi0
                         EP[4, q] = 1.0 if xlo0 < off else 0.0
                         EP[5, q] = min(V, math.sqrt(v_hi * v_hi + 2 * a * max(0.0, off - x0lo)))
+                        # entrants cannot enter before the box's foremost state gets there
+                        EP[6, q] = max(t0, time_to_cover(off - x0hi, v_hi, a, V))
             else:
                 EP[0, q] = 0.0
         Xup1 = xhi1
@@ -1048,8 +1063,8 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
             B = hi + off + plen
             if EP[0, q] > 0.0:
                 F = EP[2, q] + follow_reach(EP[3, q], t1 - EP[1, q], a, d, V, delay)
-                if EP[4, q] > 0.0:
-                    F = max(F, off + follow_reach(EP[5, q], t1 - EP[1, q], a, d, V, delay))
+                if EP[4, q] > 0.0 and t1 > EP[6, q]:
+                    F = max(F, off + follow_reach(EP[5, q], t1 - EP[6, q], a, d, V, delay))
                 if F >= A:
                     return True
             elif xlo0 <= B and Xup1 >= A:

@@ -102,7 +102,8 @@ class GameContext:
             net.lane(l).speed_limit for l in route.lane_ids if not net.lane(l).is_internal)
         cells = int(np.ceil(v_cap * mp.dt / ds)) + 2
         tables = build_occupancy_tables(route, graph, grid, limits, max_cells_per_query=max(cells, 2))
-        safe = SafeSetTable.build(net, route, grid, cross, limits, margin=mp.omega_margin)
+        safe = SafeSetTable.build(net, route, grid, cross, limits, margin=mp.omega_margin, odd=odd,
+                                  follower_delay=danger.follower_delay)
         slot = lane_slots(net, route, graph)
         vmax = np.array([odd.v_max(float(v)) for v in graph.speed_limit])
         t_total = mp.horizon_s + v_cap / -limits.a_lon_min + 1.0
@@ -143,7 +144,7 @@ class GameContext:
             OCC_LO=np.zeros((n_m, nk, n_t)), OCC_HI=np.zeros((n_m, nk, n_t)),
             OCC_PRES=np.zeros((n_m, nk, n_t), dtype=np.uint8), OCC_CERT=np.zeros((n_m, nk, n_t)),
             WIN=np.zeros((n_m, nk, 2), dtype=np.int64), need=np.zeros(nk, dtype=np.uint8),
-            STK=np.zeros((2 * danger.max_depth + 8, 5)), EP=np.zeros((6, pmax)),
+            STK=np.zeros((2 * danger.max_depth + 8, 5)), EP=np.zeros((7, pmax)),
             last_good=np.full(1, -1, dtype=np.int64))
         kc = K.KernelArrays(*(np.ascontiguousarray(a) for a in kc))
         return GameContext(net=net, route=route, graph=graph, odd=odd, limits=limits, manoeuvres=mp,

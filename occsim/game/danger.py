@@ -15,7 +15,8 @@ pursuer of the box on that path is behind the ego's rear there, a pursuer whose 
 that lane brakes so as not to run into the ego; it collides only if braking at d_max from the
 moment the ego was there cannot avoid it (bounded by the foremost, fastest state of the box at
 that moment, and, for pursuers entering the lane later, by braking from the lane start at the
-fastest speed they can have there), after a reaction delay (``DangerParams.follower_delay``,
+fastest speed they can have there, no earlier than the box's foremost state can get there),
+after a reaction delay (``DangerParams.follower_delay``,
 one simulation tick) during which it may still accelerate. The rule ends when the ego leaves
 the lane. A longer
 vehicle is the union of l_min-long ones moving together, so boxes use l_min.
@@ -172,6 +173,16 @@ def _dmax(v, t, a, V):
     return v * t + 0.5 * a * t * t if t <= t1 else v * t1 + 0.5 * a * t1 * t1 + V * (t - t1)
 
 
+def _time_to_cover(dist, v, a, V):
+    """Earliest time [s] in which full acceleration from v (cap V) covers dist [m]."""
+    if dist <= 0:
+        return 0.0
+    v = min(v, V)
+    t1 = (V - v) / a
+    d1 = v * t1 + 0.5 * a * t1 * t1
+    return (-v + math.sqrt(v * v + 2 * a * dist)) / a if dist <= d1 else t1 + (dist - d1) / V
+
+
 def _follow(u, tau, a, d, V, delay):
     """Follower displacement: free for ``delay``, then braking (tau = inf: until it stops)."""
     if tau <= delay:
@@ -210,17 +221,18 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
                     follow.pop(q, None)
                 elif q not in follow and occ.lo[r, j, n] <= occ.hi[r, j, n] and up0 < occ.lo[r, j, n] + off:
                     u_ent = min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo)))
-                    follow[q] = (t0, up0, min(V, v_hi + a * t0), lo_front < off, u_ent)
+                    t_arr = max(t0, _time_to_cover(off - f_hi, v_hi, a, V))
+                    follow[q] = (t0, up0, min(V, v_hi + a * t0), lo_front < off, u_ent, t_arr)
             up1 = bound_now(n + 1, follow, f_hi + _dmax(v_hi, t1, a, V))
             for q, (j, off) in enumerate(path):
                 lo_, hi_ = occ.lo[r, j, n], occ.hi[r, j, n]
                 if lo_ > hi_:
                     continue
                 if q in follow:
-                    te, xe, ue, ent, uent = follow[q]
+                    te, xe, ue, ent, uent, t_arr = follow[q]
                     reach = xe + _follow(ue, t1 - te, a, d, V, delay)
-                    if ent:
-                        reach = max(reach, off + _follow(uent, t1 - te, a, d, V, delay))
+                    if ent and t1 > t_arr:
+                        reach = max(reach, off + _follow(uent, t1 - t_arr, a, d, V, delay))
                     if reach >= lo_ + off:
                         return True
                 elif lo_front <= hi_ + off + length and up1 >= lo_ + off:
@@ -233,7 +245,7 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
                 continue
             if ctx.lane_slot[j] >= 0 and occ.present[r, j, nf]:
                 if q in follow:
-                    te, xe, ue, ent, uent = follow[q]
+                    te, xe, ue, ent, uent, _ = follow[q]
                     reach = xe + _follow(ue, math.inf, a, d, V, delay)
                     if ent:
                         reach = max(reach, off + _follow(uent, math.inf, a, d, V, delay))

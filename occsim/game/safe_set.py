@@ -3,8 +3,10 @@
 Ω: the ego's footprint lies entirely inside one lane of its own direction (a route lane or a
 same-direction neighbour to its left), outside every junction-internal lane and junction
 area; it has no lateral motion; braking at its limit it stops inside such a lane (the stopping
-path never enters a junction); and it keeps a safe distance behind its observed leader in that
-lane, both braking to a stop (the leader at the ODD's d_max, from its predicted speed).
+path never enters a junction); it keeps a safe distance behind its observed leader in that
+lane, both braking to a stop (the leader at the ODD's d_max, from its predicted speed); and it
+is far enough into the lane that a follower entering the lane at top speed can stop behind it
+(``entry_distance``).
 The known policy that keeps the ego in Ω is that full stop in the lane: stopped in its own lane
 and out of junctions, only a follower in that lane can reach it, and a follower brakes.
 Stopping on the opposite lane or inside a junction is not in Ω.
@@ -24,6 +26,7 @@ import numpy as np
 from occsim.game.ego import EgoLimits, EgoState
 from occsim.game.lane_graph import LaneGraph
 from occsim.game.occupancy import RouteGrid, cell_inflation
+from occsim.game.odd import ODD
 from occsim.road.lanes import RoadNetwork
 from occsim.road.route import Route
 
@@ -131,7 +134,8 @@ class SafeSetTable:
 
     @staticmethod
     def build(net: RoadNetwork, route: Route, grid: RouteGrid, cross: CrossSection,
-              limits: EgoLimits, margin: float = 0.3) -> "SafeSetTable":
+              limits: EgoLimits, margin: float = 0.1, odd: ODD = ODD(),
+              follower_delay: float = 0.1) -> "SafeSetTable":
         import shapely
         from shapely.ops import unary_union
 
@@ -166,10 +170,15 @@ class SafeSetTable:
         clear = np.ones(len(ii), dtype=bool)
         if junctions:
             clear = ~shapely.intersects(feet, unary_union(junctions))
+        s_lo = grid.s0 + ii * grid.ds
         for lid, b in own_lanes.items():
             poly = lane_polygon(net.lane(lid))
             shapely.prepare(poly)
-            ok = shapely.within(feet, poly) & clear
+            # a follower entering the lane at its top speed must be able to stop behind the
+            # ego (the follower rule binds only once it is in the lane, one tick late at worst)
+            rear = s_lo - hl - grow[ii, jj]
+            ok = shapely.within(feet, poly) & clear & (rear >= lane_start_s(net, route, lid)
+                                                        + entry_distance(net, lid, odd, follower_delay))
             valid[ii[ok], jj[ok]] = 1
             slot[ii[ok], jj[ok]] = b
         run_end = np.zeros((grid.n_s, grid.n_l))
@@ -183,6 +192,24 @@ class SafeSetTable:
         for a in (valid, run_end, slot):
             a.setflags(write=False)
         return SafeSetTable(valid=valid, run_end=run_end, slot=slot, margin=margin)
+
+
+def lane_start_s(net: RoadNetwork, route: Route, lane_id: str) -> float:
+    """Route arc length where an own-direction lane begins (projected for a neighbour lane)."""
+    if lane_id in route.lane_ids:
+        return route.path_s(lane_id, 0.0)
+    s, _ = route.path.project(net.lane(lane_id).centre.xy[0])
+    return float(s)
+
+
+def entry_distance(net: RoadNetwork, lane_id: str, odd: ODD, follower_delay: float, margin: float = 0.5) -> float:
+    """How far into a lane a follower entering it at the top speed of the lane or of any lane
+    leading into it (reaction delay included) needs to stop [m]."""
+    lane = net.lane(lane_id)
+    v = max([lane.speed_limit] + [net.lane(p).speed_limit for p in lane.predecessors]) + odd.v_tol
+    run = v * follower_delay + 0.5 * odd.a_max * follower_delay ** 2
+    v1 = v + odd.a_max * follower_delay
+    return run + v1 * v1 / (2 * odd.d_max) + margin
 
 
 def inv_safe_state(ego: EgoState, observed, ctx) -> bool:
@@ -215,6 +242,9 @@ def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> 
             lane = lid
             break
     if lane is None or any(j.intersects(f) for j in juncs for f in feet):
+        return False
+    if ego.s - lim.length / 2 < lane_start_s(net, route, lane) + entry_distance(
+            net, lane, ctx.odd, ctx.danger.follower_delay):
         return False
     slot = ctx.slot_of_lane(lane)
     for q, (s_o, ok) in enumerate(ctx.observed_route_s(observed, ego.t)):

@@ -148,13 +148,16 @@ def test_unsafe_verdicts_include_genuine_captures(scene):
     assert caught.sum() >= 30, caught.mean()
 
 
-@pytest.mark.parametrize("scene,ego,rows,obs_s", [
-    ("summit", EgoState(150.0, 0.0, 25.0), [("E0_0", 340, 658, 30, False), ("-E0_0", 0, 318, 30, True)], None),
-    ("junction", EgoState(60.0, 0.0, 10.0), [("W2J_0", 0, 150, 15, True), ("E2J_0", 0, 150, 15, True)], None),
-    ("junction", EgoState(88.0, 0.0, 12.0), [("W2J_0", 0, 120, 15, True), ("E2J_0", 0, 120, 15, True)], None),
-    ("overtake", EgoState(300.0, 3.5, 12.0), [("-E0_0", 0, 1450, 20, True), ("E0_0", 325, 500, 20, False)], 318.0),
+@pytest.mark.parametrize("scene,ego,rows,obs_s,expect", [
+    ("summit", EgoState(150.0, 0.0, 25.0), [("E0_0", 340, 658, 30, False), ("-E0_0", 0, 318, 30, True)], None, True),
+    ("summit", EgoState(300.0, 0.0, 25.0), [("E0_0", 322, 658, 30, False)], None, False),
+    ("junction", EgoState(60.0, 0.0, 10.0), [("W2J_0", 0, 150, 15, True), ("E2J_0", 0, 150, 15, True)], None, True),
+    ("junction", EgoState(88.0, 0.0, 12.0), [("W2J_0", 0, 120, 15, True), ("E2J_0", 0, 120, 15, True)], None, True),
+    ("junction", EgoState(88.0, 0.0, 12.0), [("W2J_0", 0, 192.5, 15, True)], None, False),
+    ("overtake", EgoState(300.0, 3.5, 12.0), [("-E0_0", 0, 1450, 20, True), ("E0_0", 325, 500, 20, False)], 318.0,
+     True),
 ])
-def test_plan_safe_means_each_hidden_state_is_answerable(scene, ego, rows, obs_s):
+def test_plan_safe_means_each_hidden_state_is_answerable(scene, ego, rows, obs_s, expect):
     """PlanSafe true => every sampled pursuer state of every shadow, taken as a detected
     pursuer, has a manoeuvre that escapes it; PlanSafe false => some state has none (or the
     splitting budget ran out on a state no single rollout escapes)."""
@@ -163,6 +166,7 @@ def test_plan_safe_means_each_hidden_state_is_answerable(scene, ego, rows, obs_s
     obs = None if obs_s is None else Observed.on_lanes(ctx.graph, ["truck"], [ctx.graph.index("E0_0")], [obs_s],
                                                        [12.0], [12.0], [2.5])
     verdict = plan_safe(ego, sh, obs, ctx)
+    assert verdict is expect
     rng = np.random.default_rng(51)
     missed = 0
     for i in range(len(sh)):
@@ -173,6 +177,8 @@ def test_plan_safe_means_each_hidden_state_is_answerable(scene, ego, rows, obs_s
             missed += not v.escapes_pursuer[v.choice]
     if verdict:
         assert missed == 0
+    else:
+        assert missed > 0       # unsafe because some hidden state has no answer at all
 
 
 def test_plan_safe_verdicts_on_built_in_scenes():
@@ -185,7 +191,7 @@ def test_plan_safe_verdicts_on_built_in_scenes():
     assert not plan_safe(EgoState(300.0, 0.0, 25.0), shadows(ctx, [("E0_0", 322, 658, 30, False)]), None, ctx)
     ctx = context("junction")
     near = shadows(ctx, [("W2J_0", 0, 192.5, 15, True)])
-    far = shadows(ctx, [("W2J_0", 0, 100, 15, True)])
+    far = shadows(ctx, [("W2J_0", 0, 100, 15, True), ("E2J_0", 0, 100, 15, True)])
     assert not plan_safe(EgoState(88.0, 0.0, 12.0), near, None, ctx)
     assert plan_safe(EgoState(88.0, 0.0, 12.0), far, None, ctx)
     assert plan_safe(EgoState(60.0, 0.0, 10.0), near, None, ctx)   # can still stop before it

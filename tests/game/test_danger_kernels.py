@@ -24,9 +24,21 @@ def _states(rng, scene, n):
         yield ctx, ego, obs
 
 
-def _random_box(rng, ctx, k, ego):
+def _random_lane(rng, ctx, occ, m):
+    """Mostly a lane the rollout touches (where the interesting cases are), else any."""
+    touched = [k for k in range(len(ctx.graph)) if (occ.lo[m, k] <= occ.hi[m, k]).any()]
+    if touched and rng.random() < 0.7:
+        return int(rng.choice(touched))
+    return int(rng.integers(len(ctx.graph)))
+
+
+def _random_box(rng, ctx, k, occ, m):
     length = float(ctx.graph.length[k])
-    centre = rng.uniform(-30, length)
+    hit = np.nonzero(occ.lo[m, k] <= occ.hi[m, k])[0]
+    if len(hit) and rng.random() < 0.7:
+        centre = float(occ.lo[m, k, rng.choice(hit)]) - rng.uniform(0, 60)
+    else:
+        centre = rng.uniform(-30, length)
     w = rng.choice([0.0, rng.uniform(0, 3), rng.uniform(0, 40)])
     v0 = rng.uniform(0, ctx.lane_vmax[k])
     dv = rng.choice([0.0, rng.uniform(0, ctx.lane_vmax[k] - v0)])
@@ -42,14 +54,14 @@ def test_kernel_agrees_with_reference():
             ro, occ = rollout_occupancy(ego, obs, ctx)
             for m in np.nonzero(ro.feasible)[0]:
                 for _ in range(25):
-                    k = int(rng.integers(len(ctx.graph)))
-                    box = _random_box(rng, ctx, k, ego)
+                    k = _random_lane(rng, ctx, occ, m)
+                    box = _random_box(rng, ctx, k, occ, m)
                     fast = box_danger(ctx, m, k, *box, L_MIN)
                     ref = box_danger_reference(ctx, occ, m, k, *box, L_MIN)
                     assert fast == ref, (scene, ego, m, k, box)
                     n += 1
                     n_danger += fast
-    assert n >= 3000 and 0.05 * n < n_danger < 0.95 * n
+    assert n >= 3000 and n_danger >= 150 and n - n_danger >= 150, n_danger
 
 
 def test_box_is_dangerous_when_any_state_inside_is():
@@ -62,8 +74,8 @@ def test_box_is_dangerous_when_any_state_inside_is():
             ro, occ = rollout_occupancy(ego, obs, ctx)
             for m in np.nonzero(ro.feasible)[0]:
                 for _ in range(10):
-                    k = int(rng.integers(len(ctx.graph)))
-                    p0, p1, v0, v1 = _random_box(rng, ctx, k, ego)
+                    k = _random_lane(rng, ctx, occ, m)
+                    p0, p1, v0, v1 = _random_box(rng, ctx, k, occ, m)
                     whole = box_danger(ctx, m, k, p0, p1, v0, v1, L_MIN)
                     pts = [(rng.uniform(p0, p1), rng.uniform(v0, v1)) for _ in range(12)] + [(p0, v0), (p1, v1)]
                     if any(box_danger(ctx, m, k, p, p, v, v, L_MIN) for p, v in pts):

@@ -10,16 +10,16 @@ A box of states (p in [p_lo, p_hi], v in [v_lo, v_hi]) uses the extreme corners,
 "the box is dangerous" mean "some state of it is".
 
 Follower rule (DESIGN §1). While the ego is certainly present in one of its own-direction lanes
-(centre within the lane's half width + half the ego's width; see occupancy.py) and every
-pursuer of the box on that path is behind the ego's rear there, a pursuer whose front is in
-that lane brakes so as not to run into the ego; it collides only if braking at d_max from the
-moment the ego was there cannot avoid it (bounded by the foremost, fastest state of the box at
-that moment, and, for pursuers entering the lane later, by braking from the lane start at the
-fastest speed they can have there, no earlier than the box's foremost state can get there),
-after a reaction delay (``DangerParams.follower_delay``,
-one simulation tick) during which it may still accelerate. The rule ends when the ego leaves
-the lane. A longer
-vehicle is the union of l_min-long ones moving together, so boxes use l_min.
+(centre within the lane's half width + half the ego's width, less the cell inflation; see
+occupancy.py) and every pursuer of the box on that path is behind the ego's rear there, a
+pursuer whose front is in that lane brakes so as not to run into the ego: it collides only if
+braking at d_max cannot avoid it. Bound used: the foremost, fastest state of the box when the
+episode starts, and, for pursuers entering the lane later, the lane start at the fastest speed
+they can have there (no earlier than the box's foremost state can get there); either may go
+on accelerating for a reaction delay (``DangerParams.follower_delay``, one simulation tick:
+the rule is applied at ticks) before braking. The rule ends when the ego leaves the lane; the
+trigger is the pursuer's front being in the lane (as SUMO reports lanes). A longer vehicle is
+the union of l_min-long ones moving together, so boxes use l_min.
 
 After the rollout the ego stands still in Ω for ever: any pursuer not yet past its final
 occupancy can still drive into it and counts, except a follower braking behind it.

@@ -20,20 +20,21 @@ from occsim.planning.world import WorldView, adversary_shadows, merge_shadows
 
 
 class _NodeSets:
-    """A node's hidden set before (``prior``) and after (``posterior``, computed on first
-    expansion) the observation predicted at its pose."""
+    """A node's hidden set before the observation predicted at its pose (``prior``), and,
+    computed once on its first expansion, the set its children start from: the prior with that
+    observation applied, propagated one planning step (``children``)."""
 
-    __slots__ = ("prior", "posterior")
+    __slots__ = ("prior", "children")
 
-    def __init__(self, prior: HiddenSet, posterior: HiddenSet | None = None):
+    def __init__(self, prior: HiddenSet, children: HiddenSet | None = None):
         self.prior = prior
-        self.posterior = posterior
+        self.children = children
 
 
 class HybridPlanner(ModeMachinePlanner):
     kind = PlannerKind.HYBRID
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, max_children: int = 300):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 2000, max_children: int = 1500):
         super().__init__(ctx)
         self.max_expansions = max_expansions
         self.max_children = max_children
@@ -58,13 +59,16 @@ class HybridPlanner(ModeMachinePlanner):
             if not edges.clear(parent.state, action, child):
                 return False, None
             sets: _NodeSets = parent.payload
-            if sets.posterior is None:
+            if sets.children is None:
+                # the FOV up to the parent's waypoint only (Theorem 1): the child's own
+                # observation is credited when the child is expanded
                 if parent.k == 0:
-                    sets.posterior = sets.prior
+                    posterior = sets.prior
                 else:
                     cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, parent.state.t - t0, view.obstacles)
-                    sets.posterior = sets.prior.observe(cleared)
-            prior = sets.posterior.propagate(dt)
+                    posterior = sets.prior.observe(cleared)
+                sets.children = posterior.propagate(dt)
+            prior = sets.children
             shadows = merge_shadows(prior.as_arrays(), adversaries_at(parent.k + 1))
             if not plan_safe(child, shadows, view.obstacles, ctx.game):
                 return False, None

@@ -17,6 +17,11 @@ def lane_centres(ctx: PlanningContext, s: float) -> list[float]:
 
 def planning_seeds(ctx: PlanningContext, view: WorldView, previous) -> list:
     spec = ctx.lattice
-    centres = lane_centres(ctx, view.ego.s)
+    ego = view.ego
+    centres = lane_centres(ctx, ego.s)
+    # edge part of the way towards each other lane first (a look past what hides it), holding
+    # speed for a few steps, then commit
+    stages = [(ego.l + f * (c - ego.l), k, 0.0) for c in centres if abs(c - ego.l) > 1.0
+              for f in (0.3, 0.45) for k in (2, 4, 6)]
     return (constant_seeds(spec, previous)
-            + lateral_seeds(view.ego, spec, centres, (4.0, 0.0, -4.0), ctx.speed_limit))
+            + lateral_seeds(ego, spec, centres, (4.0, 0.0, -4.0), ctx.speed_limit, stages=stages))

@@ -34,7 +34,7 @@ class _NodeSets:
 class HybridPlanner(ModeMachinePlanner):
     kind = PlannerKind.HYBRID
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 2000, max_children: int = 1500):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 2000, max_children: int = 800):
         super().__init__(ctx)
         self.max_expansions = max_expansions
         self.max_children = max_children

@@ -1,5 +1,8 @@
 """numba kernels of the closed-loop game: occupancy tables, manoeuvre rollouts, danger test.
 
+Small helpers called in inner loops are inlined (``inline="always"``): numba passes every
+array argument by value as a struct, which made a call with a dozen arrays cost ~200 ns.
+
 Plain arrays in, plain arrays out (the scenario arrays travel as one StructRef). The slow
 references live beside the public wrappers and tests check that both agree:
 ``occupancy.reference_interval`` (shapely) for the tables, ``manoeuvres.Manoeuvre.states``
@@ -202,7 +205,7 @@ def occupancy_base_kernel(cx, cy, chd, r_cell, r_trans, psi_c, hl, hw,
                         out_hi[k, i, j, kp] = max(out_hi[k, i, j, kp], jv_s[q])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def step_occupancy(k, ia, ib, ja, jb, pa, pb, LO, HI, PRES, off, i0, nw):
     """Union over the s-cells [ia, ib] x l-cells [ja, jb] x heading bins [pa, pb] of lane k's
     occupancy (sparse-table range query), and whether the ego is in the lane in all of them."""
@@ -241,7 +244,7 @@ def step_occupancy(k, ia, ib, ja, jb, pa, pb, LO, HI, PRES, off, i0, nw):
 
 # ---------------------------------------------------------------- poses along polylines
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def poly_pose(sq, lq, px, py, ps, a, b):
     """(x, y, heading) of Frenet (sq, lq) on the polyline px/py/ps[a:b]; ends extend straight."""
     n = b - a
@@ -359,7 +362,7 @@ G_NL = 6
 G_NPSI = 7
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cell(x, x0, dx, n):
     """Cell index of x, or -1 outside the grid."""
     c = math.floor((x - x0) / dx)
@@ -368,19 +371,19 @@ def _cell(x, x0, dx, n):
     return int(c)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cell_clip(x, x0, dx, n):
     c = math.floor((x - x0) / dx)
     return int(min(max(c, 0), n - 1))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _psi_bin(psi, psi_max, n_psi):
     c = math.floor((psi + psi_max) / (2.0 * psi_max / n_psi))
     return int(min(max(c, 0), n_psi - 1))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def lon_const(s0, v0, a, vcap, t):
     """Constant acceleration ``a`` with the speed kept in [0, vcap] (a speed above vcap is held)."""
     if a > 0.0:
@@ -398,7 +401,7 @@ def lon_const(s0, v0, a, vcap, t):
     return s0 + v0 * t, v0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def lat_hermite(l0, v0, lt, delay, T, t):
     """Cubic Hermite lateral move from (l0, v0) at t=delay to (lt, 0) at delay+T."""
     if T <= 0.0:
@@ -433,7 +436,7 @@ def safe_follow_gap(ve, vl, de, dl):
     return need
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _route_coords(k, sig, mp_s, mp_l, mp_ok, mp_off):
     """Route Frenet (s, l) of arc length ``sig`` on lane k from the sampled map (1 m spacing)."""
     a = mp_off[k]
@@ -450,11 +453,11 @@ def _route_coords(k, sig, mp_s, mp_l, mp_ok, mp_off):
     return s, l, ok
 
 
-@njit(cache=True)
-def _omega_core(s, l, v, vl, fp, g, om_valid, om_run, om_slot, lane_slot, olane, olen, ov, os_t, ok_t):
-    """Ω at (s, l, v, vl) given the observed vehicles' route arc lengths os_t (valid where ok_t):
-    in a valid cell, stopping path inside the valid run, safe gap to every leader of the slot.
-    Returns the own-lane slot, or -1 when not in Ω."""
+@njit(cache=True, inline="always")
+def _omega_core(s, l, v, vl, fp, g, om_valid, om_run, om_slot, lane_slot, olane, olen, ov, OS, OK, n):
+    """Ω at (s, l, v, vl) given the observed vehicles' route arc lengths OS[n] (valid where
+    OK[n]): in a valid cell, stopping path inside the valid run, safe gap to every leader of
+    the slot. Returns the own-lane slot, or -1 when not in Ω."""
     i = _cell(s, g[G_S0], g[G_DS], int(g[G_NS]))
     j = _cell(l, g[G_L0], g[G_DL], int(g[G_NL]))
     slot = -1
@@ -464,9 +467,9 @@ def _omega_core(s, l, v, vl, fp, g, om_valid, om_run, om_slot, lane_slot, olane,
             hl = fp[P_HL]
             for q in range(olane.shape[0]):
                 k = olane[q]
-                if k < 0 or lane_slot[k] != slot or not ok_t[q]:
+                if k < 0 or lane_slot[k] != slot or not OK[n, q]:
                     continue
-                so = os_t[q]
+                so = OS[n, q]
                 if so + 0.5 * olen[q] <= s - hl:
                     continue  # behind: a follower
                 gap = so - 0.5 * olen[q] - (s + hl)
@@ -481,15 +484,15 @@ def omega_ok(C, o, s, l, v, vl, t):
     """InvSafeState at Frenet state (s, l, v, vl), ``t`` seconds after the ego's snapshot.
     Returns (in Ω, own-lane slot)."""
     nq = o.lane.shape[0]
-    os_t = np.zeros(nq)
-    ok_t = np.zeros(nq, dtype=np.bool_)
+    os_t = np.zeros((1, nq))
+    ok_t = np.zeros((1, nq), dtype=np.bool_)
     for q in range(nq):
         if o.lane[q] >= 0:
             s_, _, ok = _route_coords(o.lane[q], o.s[q] + o.v[q] * (t + o.dt), C.mp_s, C.mp_l, C.mp_ok, C.mp_off)
-            os_t[q] = s_
-            ok_t[q] = ok
+            os_t[0, q] = s_
+            ok_t[0, q] = ok
     slot = _omega_core(s, l, v, vl, C.fp, C.grid, C.om_valid, C.om_run, C.om_slot, C.lane_slot,
-                       o.lane, o.length, o.v, os_t, ok_t)
+                       o.lane, o.length, o.v, os_t, ok_t, 0)
     return slot >= 0, slot
 
 
@@ -572,7 +575,7 @@ def _delay_needed(fp, OS, OL, OK, olen, owid, s0, v0, a_eff, l0, lt, T, band_hal
     return need
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _psi(vl, v):
     if vl == 0.0:
         return 0.0
@@ -766,7 +769,7 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
                     break
                 if abs(vl) <= eps:
                     sl = _omega_core(s, l, v, vl, fp, g, om_valid, om_run, om_slot, lane_slot,
-                                     olane, olen, ov, OS[n], OK[n])
+                                     olane, olen, ov, OS, OK, n)
                     if sl >= 0:
                         n_om = n
                         slot = sl
@@ -814,6 +817,8 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
             MI[r, 2] = n_om
             MI[r, 5] = slot
             # collision with the observed vehicles' constant-speed predictions
+            if nq == 0:
+                continue
             while n_pose < n_steps:
                 tau = n_pose * dt + odt
                 for q in range(nq):
@@ -926,6 +931,13 @@ def rollout_occupancy_kernel(C, W, n_roll):
             for k in range(K):
                 if need[k] == 0:
                     continue
+                if ib < i0[k] or ia >= i0[k] + nw[k]:
+                    # outside the lane's window of s-cells: untouched, skip the range query
+                    OLO[r, k, n] = INF
+                    OHI[r, k, n] = -INF
+                    OPR[r, k, n] = 0
+                    OCE[r, k, n] = INF
+                    continue
                 lo, hi, pres = step_occupancy(k, ia, ib, ja, jb, pa, pb, LO, HI, PRES, off, i0, nw)
                 OLO[r, k, n] = lo
                 OHI[r, k, n] = hi
@@ -943,7 +955,7 @@ def rollout_occupancy_kernel(C, W, n_roll):
 
 # ---------------------------------------------------------------- reach of a pursuer
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dmin_(v, t, d):
     """Displacement after t under full braking from speed v [m]."""
     if t < v / d:
@@ -951,7 +963,7 @@ def dmin_(v, t, d):
     return v * v / (2.0 * d)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dmax_(v, t, a, V):
     """Displacement after t under full acceleration from v up to the cap V [m]."""
     if v >= V:
@@ -975,7 +987,7 @@ def time_to_cover(dist, v, a, V):
     return t1 + (dist - d1) / V
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def follow_reach(u, tau, a, d, V, delay):
     """Displacement after tau of a follower at speed u that may go on accelerating for
     ``delay`` before it brakes at d (tau = inf: its stopping distance) [m]."""

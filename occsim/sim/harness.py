@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from occsim.road.footprint import rectangle_corners
 from occsim.road.lanes import RoadNetwork
 from occsim.road.route import Route
 from occsim.scenarios.model import Scenario
@@ -217,7 +218,10 @@ class Harness:
         if math.cos(e.yaw - float(lane.centre.heading(s_e))) < 0.5:
             return None
         s_front = float(lane.centre.from_3d_length(ls.vehicle.getLanePosition(vid)))
-        gap = float(s_e) - self.scenario.ego.length_m / 2 - s_front
+        # the ego's rearmost corner along the lane (under yaw it lies behind centre - L/2)
+        corners = rectangle_corners(e.x, e.y, e.yaw, self.scenario.ego.length_m, self.scenario.ego.width_m)[0]
+        s_corners, _ = lane.centre.project(corners)
+        gap = float(np.min(s_corners)) - s_front
         if gap < -0.5:
             return None  # the ego is not ahead of it
         return pursuer_rules.FollowerView(gap=gap, ego_speed=e.speed * math.cos(e.yaw - float(lane.centre.heading(s_e))))

@@ -50,8 +50,11 @@ def next_speed(spec: PursuerSpec, age_s: float, speed: float, speed_limit: float
     a = behaviour_accel(spec, age_s, speed, v_max, odd)
     v_new = min(max(speed + a * dt, 0.0), v_max)
     if follower is not None:
+        # the ego may itself brake during the step, so no credit is taken for its motion:
+        # brake when the follower's stopping point after the step would reach the ego's
+        # current stopping point
         travelled = 0.5 * (speed + v_new) * dt
-        gap_next = follower.gap - travelled + follower.ego_speed * dt
+        gap_next = follower.gap - travelled
         d = odd.d_max
         if gap_next + follower.ego_speed ** 2 / (2 * d) <= v_new ** 2 / (2 * d) + 0.05:
             v_new = max(speed - d * dt, 0.0)

@@ -24,7 +24,7 @@ from occsim.experiments.batch import BatchResult, run_batch
 from occsim.experiments.campaign_config import CampaignConfig
 from occsim.experiments.campaign_report import campaign_markdown, summarise_campaign
 from occsim.experiments.campaign_space import PursuerSample, SampleSpace, draw_samples, sample_at
-from occsim.experiments.campaign_toml import write_replay
+from occsim.experiments.campaign_toml import prune, write_replay
 from occsim.experiments.grid import Experiment, RunSpec, load_scenario_values
 from occsim.experiments.outputs import atomic_write_bytes
 from occsim.experiments.runs_table import write_runs_table
@@ -151,6 +151,7 @@ def save_failures(table: pd.DataFrame, runs: dict[str, tuple[RunSpec, PursuerSam
         note = (f"{run.planner.value} collided with {row.collision_with} at t = {row.first_collision_time_s:.1f} s "
                 f"(pursuer admissible: {row.pursuer_admissible})")
         paths.append(write_replay(folder, sample, run.planner.value, note))
+    prune(folder, paths)
     return paths
 
 

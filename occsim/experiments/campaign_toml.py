@@ -42,6 +42,7 @@ def scenario_text(sample: PursuerSample, comments: list[str] = ()) -> str:
     """The scenario file of ``sample``: header comments, ``extends`` and the pursuer table."""
     lines = [f"# {c}" for c in comments]
     lines.append(f"extends = {_literal(sample.scenario)}")
+    lines.append(f"variant = {_literal('sample ' + sample.sample_id)}")
     if sample.duration_s is not None:
         lines.append(f"duration_s = {_literal(float(sample.duration_s))}")
     # dotted keys merge into the base's tables (``ego.start_s`` keeps the rest of ``[ego]``)
@@ -62,3 +63,12 @@ def write_replay(folder: Path, sample: PursuerSample, planner: str, note: str) -
                 f"  {replay_command(path, planner, sample.seed)}"]
     atomic_write_bytes(path, scenario_text(sample, comments).encode())
     return path
+
+
+def prune(folder: Path, keep: list[Path]) -> None:
+    """Remove replay files in ``folder`` other than ``keep`` (left by an earlier campaign with
+    other settings, they would no longer describe this one's results)."""
+    keep_names = {Path(p).name for p in keep}
+    for path in Path(folder).glob("*.toml"):
+        if path.name not in keep_names:
+            path.unlink()

@@ -22,7 +22,7 @@ import pandas as pd
 from occsim.experiments.batch import run_batch
 from occsim.experiments.campaign_config import CampaignConfig, FalsifySettings
 from occsim.experiments.campaign_space import SEED_LIMIT, PursuerSample, SampleSpace, sample_at, stable_key
-from occsim.experiments.campaign_toml import write_replay
+from occsim.experiments.campaign_toml import prune, write_replay
 from occsim.experiments.grid import Experiment, RunSpec
 from occsim.experiments.outputs import atomic_write_bytes
 from occsim.experiments.report import to_markdown
@@ -213,6 +213,7 @@ def _write(folder: Path, config: CampaignConfig, pairs, best, records) -> Search
                      "iteration": cand.iteration, "lane": s.lane, "route": " ".join(s.route),
                      "behaviour": s.behaviour.value, "spawn_time_s": s.spawn_time_s, "pos_frac": s.pos_frac,
                      "speed_frac": s.speed_frac, "trigger_s": s.trigger_s, "seed": s.seed, "file": str(path)})
+    prune(folder / BEST, files)
     frame = pd.DataFrame(rows)
     shown = frame.assign(file=[Path(f).name if isinstance(f, str) else f for f in frame.get("file", [])]) \
         if "file" in frame else frame

@@ -170,7 +170,8 @@ def run_campaign(config: CampaignConfig, out_dir: Path, runner, *, progress: boo
     out_dir = Path(out_dir)
     infos = check_spaces(config) if infos is None else infos
     runs = campaign_runs(config, infos)
-    source = config.source if config.source is not None else out_dir / SETTINGS
+    # the batch copies its source file beside the journal; a campaign built in code has none
+    source = config.source if config.source is not None else out_dir / "no-source"
     experiment = Experiment(config.name, config.description, tuple(r for r, _ in runs.values()), (), source)
     out_dir.mkdir(parents=True, exist_ok=True)
     atomic_write_bytes(out_dir / SETTINGS, settings_json(config))
@@ -202,7 +203,7 @@ def run_with_search(config: CampaignConfig, out_dir: Path, runner, *, progress: 
 def report_lines(result: CampaignResult, search) -> list[str]:
     """What ``occsim campaign`` prints after the tables: where things went, and every safe
     planner's collision with the command that reproduces it."""
-    from occsim.experiments.campaign_report import SAFE_PLANNERS, safety_failures
+    from occsim.experiments.campaign_report import safety_failures
     from occsim.experiments.campaign_toml import file_stem, replay_command
 
     out_dir = result.out_dir
@@ -217,18 +218,24 @@ def report_lines(result: CampaignResult, search) -> list[str]:
         lines.append(f"SAFETY FAILURE: {row.planner} collided on {row.scenario} ({row.sample_id}): "
                      f"{replay_command(path, row.planner, int(row.seed))}")
     if search is not None:
-        for row in search.best.itertuples(index=False):
-            if row.planner in SAFE_PLANNERS and row.closest_m == 0.0:
-                lines.append(f"SAFETY FAILURE (search): {row.planner} collided on {row.scenario}: "
-                             f"{replay_command(Path(row.file), row.planner, int(row.seed))}")
+        for row in _search_failures(search).itertuples(index=False):
+            lines.append(f"SAFETY FAILURE (search): {row.planner} collided on {row.scenario}: "
+                         f"{replay_command(Path(row.replay_file), row.planner, int(row.seed))}")
     return lines
+
+
+def _search_failures(search) -> pd.DataFrame:
+    """Search candidates a safe planner collided in (every search pursuer is admissible)."""
+    from occsim.experiments.campaign_report import SAFE_PLANNERS
+
+    table = search.table
+    if not len(table):
+        return table
+    return table[(table["collided"] == True) & table["planner"].isin(SAFE_PLANNERS)]  # noqa: E712
 
 
 def safe_planner_collided(result: CampaignResult, search) -> bool:
     """Whether hybrid or baseline collided in an admissible episode (campaign or search)."""
-    from occsim.experiments.campaign_report import SAFE_PLANNERS, safety_failures
+    from occsim.experiments.campaign_report import safety_failures
 
-    found = len(safety_failures(result.table)) > 0
-    if search is not None and len(search.best):
-        found |= bool(((search.best["planner"].isin(SAFE_PLANNERS)) & (search.best["closest_m"] == 0.0)).any())
-    return found
+    return len(safety_failures(result.table)) > 0 or (search is not None and len(_search_failures(search)) > 0)

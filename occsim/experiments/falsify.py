@@ -5,9 +5,15 @@ toward zero.
 The search distribution is a clipped Gaussian over (spawn time, position fraction, speed
 fraction, trigger time), each scaled to [0, 1] over its range, times two categoricals (lane
 option, behaviour). Iteration 0 samples uniformly; each later iteration refits to the best
-``elite_frac`` of the previous population. Every iteration of every scenario x planner is one
-batch (``DIR/falsify/it<k>/``), so the search is durable and resumable: its random draws depend
-only on the seed and on earlier results, which the journals replay.
+``elite_frac`` of the previous population. Every iteration (all scenario x planner pairs
+together) is one batch, so the search is durable and resumable: its random draws depend only
+on the seed and on earlier results, which the journals replay. Layout::
+
+    DIR/falsify/it<k>/        the batch of iteration k (journal, runs.parquet)
+    DIR/falsify/search.parquet   one row per candidate: parameters, score, replay file if it collided
+    DIR/falsify/best/*.toml   the closest approach of each scenario x planner, replayable
+    DIR/falsify/failures/*.toml  every collision of the search, replayable
+    DIR/falsify/summary.md    the best table
 """
 
 from __future__ import annotations
@@ -31,6 +37,7 @@ from occsim.experiments.runs_table import write_runs_table
 FALSIFY = "falsify"
 SEARCH_TABLE = "search.parquet"
 BEST = "best"
+FAILURES = "failures"
 SUMMARY_MD = "summary.md"
 # share of each categorical spread uniformly, so that no lane or behaviour is ever ruled out
 CATEGORY_FLOOR = 0.1
@@ -183,10 +190,16 @@ def run_search(config: CampaignConfig, labels: dict, out_dir: Path, runner, *, p
             value = score(row)
             by_pair[pair][0].append(cand)
             by_pair[pair][1].append(value)
+            replay = ""
+            if row.get("status") == "ok" and row.get("collided"):
+                # every collision of the search is kept, not only the best candidate's
+                note = (f"falsification search: {pair[1].value} collided with {row.get('collision_with')} at "
+                        f"t = {row.get('first_collision_time_s'):.1f} s")
+                replay = str(write_replay(folder / FAILURES, cand.sample, pair[1].value, note))
             records.append({"scenario": pair[0], "planner": pair[1].value, "iteration": k, "score_m": value,
                             "run_id": run_id, "status": row.get("status"), "collided": row.get("collided"),
                             "collision_with": row.get("collision_with"), **cand.sample.columns(),
-                            "seed": cand.sample.seed})
+                            "seed": cand.sample.seed, "replay_file": replay})
             if value < best.get(pair, (math.inf, None))[0]:
                 best[pair] = (value, cand)
         for pair, (cands, values) in by_pair.items():
@@ -198,6 +211,7 @@ def _write(folder: Path, config: CampaignConfig, pairs, best, records) -> Search
     table = pd.DataFrame(records)
     if len(table):
         write_runs_table(folder / SEARCH_TABLE, table)
+    prune(folder / FAILURES, [Path(r["replay_file"]) for r in records if r["replay_file"]])
     rows, files = [], []
     for label, planner in pairs:
         if (label, planner) not in best:

@@ -4,6 +4,7 @@ ego (experiments/campaign_smoke.toml). The safe planners must never collide with
 pursuer; the naive planner, on the very same samples, must collide often."""
 
 from dataclasses import replace
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -116,6 +117,8 @@ def test_the_falsification_search_finds_the_naive_planners_contact(smoke, runner
     (best,) = search.best.itertuples(index=False)
     assert best.closest_m == 0.0 and best.contact
     assert search.table["score_m"].min() == 0.0
+    contacts = search.table[search.table["collided"] == True]  # noqa: E712
+    assert len(contacts) >= 1 and all(Path(f).is_file() for f in contacts["replay_file"])
     # it stops at the first iteration with a contact: no approach can be closer
     assert search.table["iteration"].max() == best.iteration
     assert (search.table["iteration"] == 0).sum() == 4

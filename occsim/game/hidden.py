@@ -237,6 +237,12 @@ class HiddenSet:
         """``propagate(dt)`` then ``observe(visible)`` in one kernel call."""
         return self._run(dt, visible)
 
+    def emptied(self) -> "HiddenSet":
+        """A set on the same lanes and ODD at the same time with no shadow at all."""
+        S = np.zeros((_k.NCOL, 0))
+        S.setflags(write=False)
+        return HiddenSet(self.model, self.t, S)
+
     def insert(self, shadows: ShadowArrays) -> "HiddenSet":
         """The set with more shadows added (e.g. the reach of a tracked vehicle that has just
         gone out of sight). Overlapping shadows fuse; a fused shadow keeps only anchors that

@@ -20,7 +20,7 @@ from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import rollout_edge
 from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
 from occsim.planning.plan import Plan
-from occsim.planning.world import WorldView
+from occsim.planning.world import AdversaryReach, WorldView
 
 
 class FrsOccupancy:
@@ -30,7 +30,8 @@ class FrsOccupancy:
     def __init__(self, ctx: PlanningContext, view: WorldView, n_ticks: int):
         self.ctx = ctx
         self.view = view
-        parts = [self._ahead(threat_shadows(view, ctx, k * TICK_S)) for k in range(n_ticks + 1)]
+        reach = AdversaryReach(view)
+        parts = [self._ahead(threat_shadows(view, ctx, k * TICK_S, reach)) for k in range(n_ticks + 1)]
         self.n_ticks = n_ticks
         self.tick_off = np.concatenate([[0], np.cumsum([len(p) for p in parts])]).astype(np.int64)
         self.lane = np.concatenate([p.lane for p in parts]).astype(np.int64)

@@ -16,7 +16,7 @@ from occsim.planning.clearance import EdgeChecker, lane_penalty
 from occsim.planning.context import PlanningContext
 from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
 from occsim.planning.plan import Plan
-from occsim.planning.world import WorldView, adversary_shadows, merge_shadows
+from occsim.planning.world import AdversaryReach, WorldView, merge_shadows
 
 
 class _NodeSets:
@@ -48,12 +48,10 @@ class HybridPlanner(ModeMachinePlanner):
         t0 = view.t
         dt = ctx.lattice.step_s
         edges = EdgeChecker(ctx, view)
-        adv_cache: dict[int, object] = {}
+        reach = AdversaryReach(view)
 
         def adversaries_at(k: int):
-            if k not in adv_cache:
-                adv_cache[k] = adversary_shadows(view.adversaries, k * dt, ctx.odd, ctx.game.lane_vmax)
-            return adv_cache[k]
+            return reach.at(k * dt)
 
         def accept(parent: Node, child: EgoState, action) -> tuple[bool, object]:
             if not edges.clear(parent.state, action, child):

@@ -16,13 +16,14 @@ from occsim.game.shadows import ShadowArrays
 from occsim.planning.base import Decision, Mode, Observation, Planner
 from occsim.planning.context import PlanningContext
 from occsim.planning.plan import Plan, follow, remaining_actions
-from occsim.planning.world import WorldView, adversary_shadows, merge_shadows
+from occsim.planning.world import AdversaryReach, WorldView, merge_shadows
 
 
-def threat_shadows(view: WorldView, ctx: PlanningContext, tau: float) -> ShadowArrays:
+def threat_shadows(view: WorldView, ctx: PlanningContext, tau: float, reach: AdversaryReach | None = None) -> ShadowArrays:
     """Hidden set ``tau`` [s] ahead with no further observation, plus every adversary's reach."""
     hidden = view.hidden.propagate(tau) if tau > 0 else view.hidden
-    return merge_shadows(hidden.as_arrays(), adversary_shadows(view.adversaries, tau, ctx.odd, ctx.game.lane_vmax))
+    reach = reach if reach is not None else AdversaryReach(view)
+    return merge_shadows(hidden.as_arrays(), reach.at(tau))
 
 
 def nearest_adversary(view: WorldView) -> Pursuer | None:

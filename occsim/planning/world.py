@@ -12,7 +12,6 @@ from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoState
 from occsim.game.hidden import HiddenSet
 from occsim.game.observed import Observed
-from occsim.game.odd import ODD
 from occsim.game.shadows import ShadowArrays
 
 
@@ -41,21 +40,34 @@ class WorldView:
     visibility: object = None
 
 
-def adversary_shadows(adversaries: tuple[Pursuer, ...], tau: float, odd: ODD, lane_vmax: np.ndarray) -> ShadowArrays:
-    """The states an adversary can be in ``tau`` [s] from now, as shadows: its body anywhere
-    from where it is now (it may stop, never reverse) to where full acceleration takes it,
-    at any speed up to what full acceleration reaches (capped by its lane's top speed)."""
+def adversaries_now(adversaries: tuple[Pursuer, ...]) -> ShadowArrays:
+    """The adversaries' current bodies as shadows (speed bound: their current speed)."""
     if not adversaries:
         return ShadowArrays.empty()
     lane = np.array([a.lane for a in adversaries], dtype=np.int64)
     rear = np.array([a.rear for a in adversaries])
-    v = np.array([a.speed for a in adversaries])
-    length = np.array([a.length for a in adversaries])
-    cap = np.maximum(lane_vmax[lane], v)
-    t_acc = np.clip((cap - v) / odd.a_max, 0.0, tau)
-    reach = v * t_acc + 0.5 * odd.a_max * t_acc ** 2 + cap * (tau - t_acc)
-    return ShadowArrays(lane=lane, lo=rear, hi=rear + length + reach,
-                        v_hi=np.minimum(v + odd.a_max * tau, cap), open_rear=np.zeros(len(lane), dtype=bool))
+    return ShadowArrays(lane=lane, lo=rear, hi=rear + np.array([a.length for a in adversaries]),
+                        v_hi=np.array([a.speed for a in adversaries]), open_rear=np.zeros(len(lane), dtype=bool))
+
+
+class AdversaryReach:
+    """The states the adversaries can be in ``tau`` seconds from now: their bodies as a hidden
+    set of their own, propagated by the hidden-set kernel (so the reach flows into successor
+    lanes through junctions like any hidden vehicle's; they may stop but never reverse)."""
+
+    def __init__(self, view: WorldView):
+        self._now = view.hidden.emptied().insert(adversaries_now(view.adversaries)) if view.adversaries else None
+        self._at: dict[int, ShadowArrays] = {}
+
+    def at(self, tau: float) -> ShadowArrays:
+        if self._now is None:
+            return ShadowArrays.empty()
+        key = int(round(tau * 1000))
+        sh = self._at.get(key)
+        if sh is None:
+            sh = (self._now.propagate(tau) if tau > 0 else self._now).as_arrays()
+            self._at[key] = sh
+        return sh
 
 
 def merge_shadows(a: ShadowArrays, b: ShadowArrays) -> ShadowArrays:

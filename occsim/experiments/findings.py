@@ -42,6 +42,15 @@ def _compare(summary, scenario, column, claim, unit) -> Finding:
     return Finding(scenario, claim, h > b, f"hybrid {h:.1f} {unit} vs baseline {b:.1f} {unit}")
 
 
+def _both(summary, scenario, column, hybrid_ok, baseline_ok, claim, what) -> Finding:
+    """A claim on one column for both planners (each with its own test)."""
+    h, b = (_value(summary, scenario, p, column) for p in ("hybrid", "baseline"))
+    if math.isnan(h) or math.isnan(b):
+        return Finding(scenario, claim, None, "needs ok runs of hybrid and baseline")
+    return Finding(scenario, claim, bool(hybrid_ok(h) and baseline_ok(b)),
+                   f"{what}: hybrid {h:.2f}, baseline {b:.2f}")
+
+
 def check_findings(summary: pd.DataFrame) -> list[Finding]:
     """Findings for every scenario of the summary that belongs to a paper scenario family."""
     out: list[Finding] = []
@@ -50,12 +59,24 @@ def check_findings(summary: pd.DataFrame) -> list[Finding]:
         if family.startswith("summit"):
             out.append(_compare(summary, scenario, "speed_at_crest_mps",
                                 "hybrid keeps a higher speed over the crest than the baseline", "m/s"))
-        elif family.startswith("junction"):
-            out.append(_compare(summary, scenario, "progress_mean_m",
-                                "hybrid creeps for visibility and gets further than the baseline, which freezes", "m"))
-        elif family.startswith("overtake"):
-            out.append(_compare(summary, scenario, "progress_mean_m",
-                                "hybrid edges out and gets further than the baseline, which stays behind", "m"))
+        elif family == "junction_pass":
+            out.append(_both(summary, scenario, "stopped_before_junction_rate", lambda h: h < 0.5,
+                             lambda b: b > 0.5, "hybrid passes without stopping while the baseline stops "
+                             "before the junction", "stops before the junction"))
+        elif family == "junction_yield":
+            out.append(_both(summary, scenario, "stopped_before_junction_rate", lambda h: h > 0.5,
+                             lambda b: True, "hybrid stops before the junction for the pursuer",
+                             "stops before the junction"))
+            out.append(_both(summary, scenario, "goal_rate", lambda h: h > 0.5, lambda b: True,
+                             "hybrid then proceeds to the goal once the pursuer has passed", "goal rate"))
+        elif family == "overtake_complete":
+            out.append(_both(summary, scenario, "overtake_completed_rate", lambda h: h > 0.5, lambda b: b < 0.5,
+                             "hybrid completes the overtake while the baseline stays behind the truck",
+                             "overtakes completed"))
+        elif family == "overtake_abort":
+            out.append(_both(summary, scenario, "max_lateral_m", lambda h: h > 1.0, lambda b: b < 0.5,
+                             "hybrid edges out towards the oncoming lane (then aborts) while the baseline "
+                             "stays in its lane", "largest lateral offset [m]"))
         else:
             continue
         for planner in ("hybrid", "baseline"):

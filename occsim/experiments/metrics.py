@@ -43,6 +43,7 @@ def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s:
         "n_collisions": int(np.sum(collided[1:] & ~collided[:-1]) + (collided[0] if len(collided) else 0)),
         "first_collision_time_s": _first_time(t, collided),
         "closed_loop_ticks": int(np.sum(mode == "closed_loop")),
+        "max_lateral_m": float(np.max(trace["l"].to_numpy())) if len(trace) else float("nan"),
         "mode_switches": int(np.sum(mode[1:] != mode[:-1])) if len(mode) > 1 else 0,
         "pursuer_detected_time_s": _first_time(t, pv),
         "min_gap_to_pursuer_m": float(np.nanmin(gaps)) if np.isfinite(gaps).any() else float("nan"),

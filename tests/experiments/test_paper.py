@@ -91,17 +91,17 @@ def test_findings_and_readme_on_a_hand_made_table(tmp_path):
         _run("summit", "hybrid", 0, speed_at_crest_mps=24.0),
         _run("summit", "baseline", 0, status="error", error=missing),
         _run("summit", "naive", 0, speed_at_crest_mps=30.0, collided=True),
-        _run("junction_pass_traffic", "hybrid", 0, progress_m=130.0),
-        _run("junction_pass_traffic", "hybrid", 1, progress_m=120.0, collided=True),
-        _run("junction_pass_traffic", "baseline", 0, progress_m=40.0),
+        _run("junction_pass_traffic", "hybrid", 0, progress_m=130.0, stopped_before_junction=False),
+        _run("junction_pass_traffic", "hybrid", 1, progress_m=120.0, collided=True, stopped_before_junction=False),
+        _run("junction_pass_traffic", "baseline", 0, progress_m=40.0, stopped_before_junction=True),
         _run("junction_pass_traffic", "naive", 0, progress_m=135.0),
     ])
     summary = summarise_runs(runs)
     f = findings_frame(summary).set_index(["scenario", "claim"])["holds"]
     assert f[("summit", "hybrid keeps a higher speed over the crest than the baseline")] == "pending"
     assert f[("summit", "hybrid never collides")] == "yes" and f[("summit", "baseline never collides")] == "pending"
-    junction = "hybrid creeps for visibility and gets further than the baseline, which freezes"
-    assert f[("junction_pass_traffic", junction)] == "yes"  # 125 m against 40 m
+    junction = "hybrid passes without stopping while the baseline stops before the junction"
+    assert f[("junction_pass_traffic", junction)] == "yes"  # stopped 0 of 2 against 1 of 1
     assert f[("junction_pass_traffic", "hybrid never collides")] == "NO"
     assert f[("all", "naive collides in adversarial runs")] == "yes"
     experiment = Experiment("p", "The description.", (), (), Path("p.toml"))
@@ -111,4 +111,4 @@ def test_findings_and_readme_on_a_hand_made_table(tmp_path):
     assert "7 runs: 6 ok, 1 errors, code `" in text
     assert f"- `baseline` (1 run): {missing}" in text
     assert "![velocity_summit](figures/velocity_summit.png)" in text
-    assert "| junction_pass_traffic | hybrid creeps" in text and "125.0 m vs baseline 40.0 m" in text
+    assert "| junction_pass_traffic | hybrid passes" in text and "hybrid 0.00, baseline 1.00" in text

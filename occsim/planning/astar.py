@@ -52,6 +52,11 @@ class SearchResult:
     generated: int
     elapsed_ms: float
 
+    def info(self) -> dict:
+        """The numbers a planner reports for the trace."""
+        return {"nodes_expanded": self.expanded, "nodes_generated": self.generated,
+                "search_ms": self.elapsed_ms, "plan_complete": self.complete}
+
 
 def constant_seeds(spec: LatticeSpec, previous: list[tuple[float, float]] | None = None) -> list[list[tuple[float, float]]]:
     """Whole-horizon seeds: hold each longitudinal acceleration of the lattice with no lateral

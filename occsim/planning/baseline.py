@@ -146,9 +146,6 @@ class BaselinePlanner(ModeMachinePlanner):
                      lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
                      max_children=self.max_children,
                      seeds=planning_seeds(ctx, view, self._previous_actions(view)))
-        self.last_info = {"nodes_expanded": res.expanded, "nodes_generated": res.generated,
-                          "search_ms": res.elapsed_ms, "plan_complete": res.complete}
-        if not res.complete:
-            return None  # without a fail-safe ending a partial plan is not a baseline plan
-        return Plan(states=tuple(n.state for n in res.nodes),
-                    actions=np.array([n.action for n in res.nodes[1:]], dtype=float), step_s=dt, complete=True)
+        self.last_info = res.info()
+        # without a fail-safe ending a partial plan is not a baseline plan
+        return Plan.from_search(res, dt) if res.complete else None

@@ -45,13 +45,8 @@ class NaivePlanner(Planner):
                      lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
                      max_children=self.max_children,
                      seeds=planning_seeds(ctx, view, self._previous_actions(view)))
-        self.last_info = {"nodes_expanded": res.expanded, "nodes_generated": res.generated,
-                          "search_ms": res.elapsed_ms, "plan_complete": res.complete}
-        if not res.nodes:
-            return None
-        return Plan(states=tuple(n.state for n in res.nodes),
-                    actions=np.array([n.action for n in res.nodes[1:]], dtype=float),
-                    step_s=ctx.lattice.step_s, complete=res.complete)
+        self.last_info = res.info()
+        return Plan.from_search(res, ctx.lattice.step_s)
 
     def tick(self, obs: Observation, dt: float) -> Decision:
         view: WorldView = obs.world

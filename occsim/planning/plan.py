@@ -43,6 +43,15 @@ class Plan:
             return None
         return float(self.actions[k, 0]), float(self.actions[k, 1])
 
+    @staticmethod
+    def from_search(result, step_s: float) -> "Plan | None":
+        """The plan a search returned (None when it returned no node past the root)."""
+        if not result.nodes:
+            return None
+        return Plan(states=tuple(n.state for n in result.nodes),
+                    actions=np.array([n.action for n in result.nodes[1:]], dtype=float), step_s=step_s,
+                    complete=result.complete)
+
     def waypoints(self) -> np.ndarray:
         """(K+1, 5) columns t, s, l, v_lon, v_lat."""
         return np.array([(st.t, st.s, st.l, st.v_lon, st.v_lat) for st in self.states])

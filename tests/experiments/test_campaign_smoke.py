@@ -6,6 +6,8 @@ pursuer; the naive planner, on the very same samples, must collide often."""
 from dataclasses import replace
 from pathlib import Path
 
+import re
+
 import pandas as pd
 import pytest
 
@@ -20,6 +22,8 @@ from occsim.planning.base import PlannerKind
 from occsim.scenarios.loader import load_scenario
 
 SMOKE_TOML = REPO / "experiments" / "campaign_smoke.toml"
+# safe-planner collisions the campaign once found, kept as replay files once fixed
+REGRESSIONS = sorted((REPO / "experiments").glob("campaign_failure_*.toml"))
 
 
 @pytest.fixture(scope="module")
@@ -126,3 +130,16 @@ def test_the_falsification_search_finds_the_naive_planners_contact(smoke, runner
     assert path.parent == result.out_dir / FALSIFY / "best" and f"--seed {best.seed}" in path.read_text()
     replayed = load_scenario(str(path)).pursuers[0]
     assert (replayed.pos_frac, replayed.behaviour.value) == (best.pos_frac, best.behaviour)
+
+
+def test_saved_safe_planner_collisions_stay_fixed(runner, tmp_path):
+    specs = []
+    for path in REGRESSIONS:
+        planner, seed = re.search(r"--planner (\w+) --seed (\d+)", path.read_text()).groups()
+        specs.append(RunSpec(path.stem, PlannerKind(planner), int(seed), (), str(path)))
+    assert len(specs) >= 3 and {s.planner for s in specs} == {PlannerKind.BASELINE}
+    table = run_batch(Experiment("regressions", "", tuple(specs), (), tmp_path / "none"), tmp_path, runner,
+                      progress=False).table
+    assert (table["status"] == "ok").all(), table["error"].tolist()
+    assert (table["pursuers_spawned"] == 1).all()
+    assert not _collided(table).any(), table.loc[_collided(table), "scenario"].tolist()

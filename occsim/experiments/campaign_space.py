@@ -155,7 +155,7 @@ def sample_at(space: SampleSpace, lane_k: int, behaviour: Behaviour, unit: np.nd
 
 
 def draw_sample(space: SampleSpace, campaign_seed: int, index: int, label: str) -> PursuerSample:
-    """Sample ``index`` of ``space``: lane option and behaviour uniform, the rest uniform over
+    """Sample ``index`` of ``space``: lane option by weight, behaviour uniform, the rest uniform over
     their ranges. ``label`` names the scenario in ids and in the seed (the name the user gave)."""
     rng = np.random.default_rng([int(campaign_seed), stable_key(label), int(index)])
     lane_k = int(rng.choice(len(space.lanes), p=space.lane_probabilities()))

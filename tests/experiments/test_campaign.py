@@ -228,7 +228,8 @@ def test_cross_entropy_search_converges_on_a_synthetic_objective():
     settings = FalsifySettings(iterations=8, population=24)
 
     def objective(c):  # lowest on the far lane, behaviour 'stopped', at the target point
-        return float(np.abs(np.array(c.unit) - target).sum()) + (c.lane_k != 1) + (c.sample.behaviour.value != "stopped")
+        miss = (c.lane_k != 1) + (c.sample.behaviour is not Behaviour.STOPPED)
+        return float(np.abs(np.array(c.unit) - target).sum()) + miss
 
     def run(seed):
         state, best = initial_state(space), math.inf

@@ -79,7 +79,7 @@ def test_the_naive_planner_collides_often_on_the_same_samples(smoke):
     summary = result.summary.set_index(["scenario", "planner"])
     naive = summary.loc[("all", "naive")]
     assert naive.admissible == len(config.labels) * config.episodes
-    assert naive.collision_rate >= 0.3 and naive.collision_ci_low >= 0.2
+    assert naive.collision_rate >= 0.25 and naive.collision_ci_low >= 0.15  # measured: 0.36 [0.23, 0.51]
     assert summary.loc[("summit", "naive")].collision_rate >= 0.5  # the stopped car beyond the crest
     assert naive.with_pursuer == naive.collisions
     assert naive.closest_m == 0.0

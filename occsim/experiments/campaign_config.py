@@ -32,12 +32,12 @@ the lanes and routes of its own pursuers, spawn times over the first third of th
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from occsim.errors import OccsimInputError
+from occsim.scenarios.loader import read_toml
 from occsim.experiments.campaign_space import ALL_BEHAVIOURS, LaneOption, SampleSpace
 from occsim.planning.base import PlannerKind
 from occsim.planning.registry import parse_kind
@@ -241,13 +241,7 @@ def parse_campaign(raw: dict, source: Path) -> CampaignConfig:
 def load_campaign(path: str | Path) -> CampaignConfig:
     """Read and validate a campaign TOML; raises :class:`OccsimInputError` (one line)."""
     path = Path(path)
-    try:
-        with open(path, "rb") as fh:
-            raw = tomllib.load(fh)
-    except FileNotFoundError:
-        raise OccsimInputError(f"campaign file not found: {path}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise OccsimInputError(f"malformed TOML in {path}: {exc}") from None
+    raw = read_toml(path, "campaign")
     return parse_campaign(raw, path)
 
 

@@ -33,7 +33,6 @@ import functools
 import hashlib
 import itertools
 import json
-import tomllib
 from dataclasses import dataclass, replace
 from enum import Enum
 from pathlib import Path
@@ -42,7 +41,7 @@ from typing import Any
 from occsim.errors import OccsimInputError
 from occsim.planning.base import PlannerKind
 from occsim.planning.registry import parse_kind
-from occsim.scenarios.loader import apply_override, build_scenario, resolve_raw
+from occsim.scenarios.loader import read_toml, apply_override, build_scenario, resolve_raw
 from occsim.scenarios.model import Scenario
 
 _TOP_KEYS = {"name", "description", "planners", "seeds", "traces", "scenarios", "scenario", "set", "sweep",
@@ -298,11 +297,5 @@ def _scenario_path(spec: str, base: Path) -> str:
 def load_experiment(path: str | Path) -> Experiment:
     """Read and validate an experiment TOML; raises :class:`OccsimInputError` (one line)."""
     path = Path(path)
-    try:
-        with open(path, "rb") as fh:
-            raw = tomllib.load(fh)
-    except FileNotFoundError:
-        raise OccsimInputError(f"experiment file not found: {path}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise OccsimInputError(f"malformed TOML in {path}: {exc}") from None
+    raw = read_toml(path, "experiment")
     return parse_experiment(raw, path)

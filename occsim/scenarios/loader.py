@@ -147,12 +147,13 @@ def apply_override(raw: dict, key: str, value: Any) -> None:
         node[last] = value
 
 
-def read_toml(path: Path) -> dict:
+def read_toml(path: Path, what: str = "scenario") -> dict:
+    """A TOML file as a table; a missing or malformed file is a one-line input error."""
     try:
         with open(path, "rb") as fh:
             return tomllib.load(fh)
     except FileNotFoundError:
-        raise OccsimInputError(f"scenario file not found: {path}") from None
+        raise OccsimInputError(f"{what} file not found: {path}") from None
     except tomllib.TOMLDecodeError as exc:
         raise OccsimInputError(f"malformed TOML in {path}: {exc}") from None
 

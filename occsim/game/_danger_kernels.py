@@ -1088,9 +1088,14 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
     xlo_f = x0lo + dmin_(v_lo, tf, d)
     Xupf = x0hi + dmax_(v_hi, tf, a, V)
     uf = min(V, v_hi + a * tf)
+    # a pursuer held behind the ego by the follower rule never gets past the ego's body, even
+    # given for ever: that bounds its reach into the lanes beyond (e.g. a junction's lanes
+    # that the stopped ego's footprint brushes)
+    Xcap = INF
     for q in range(npl):
         if EP[0, q] > 0.0:
-            Xupf = min(Xupf, OCE[r, path_lane[pth, q], nf] + path_off[pth, q])
+            Xcap = min(Xcap, OCE[r, path_lane[pth, q], nf] + path_off[pth, q])
+    Xupf = min(Xupf, Xcap)
     for q in range(npl):
         j = path_lane[pth, q]
         lo = OLO[r, j, nf]
@@ -1116,7 +1121,7 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
                 if F >= A:
                     return True
                 continue
-        if xlo_f <= B:
+        if xlo_f <= B and Xcap >= A:
             return True
     return False
 

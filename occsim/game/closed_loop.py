@@ -16,7 +16,7 @@ from occsim.game import _danger_kernels as K
 from occsim.game.danger import DangerParams, Pursuer
 from occsim.game.ego import EgoLimits, EgoState
 from occsim.game.lane_graph import LaneGraph, lanes_of_interest
-from occsim.game.manoeuvres import Manoeuvre, ManoeuvreParams, Rollouts, rollouts_from_work
+from occsim.game.manoeuvres import LONGITUDINALS, Manoeuvre, ManoeuvreParams, Rollouts, rollouts_from_work
 from occsim.game.observed import Observed
 from occsim.game.occupancy import OccupancyTables, RouteGrid, build_occupancy_tables
 from occsim.game.odd import ODD
@@ -122,7 +122,7 @@ class GameContext:
         fp[K.P_MIN_DP], fp[K.P_MIN_DV] = danger.min_dp, danger.min_dv
         fp[K.P_MAX_BOXES], fp[K.P_MAX_DEPTH], fp[K.P_OPEN_REAR_T] = danger.max_boxes, danger.max_depth, t_total
         fp[K.P_FOLLOW_DELAY] = danger.follower_delay
-        acc = np.array([limits.a_lon_min, limits.a_lon_min / 2, 0.0, limits.a_lon_max])
+        acc = np.array([m.accel(limits) for m in LONGITUDINALS])
         kc = K.KernelArrays(
             fp=fp, grid=grid.as_vector(), acc=acc,
             rpx=np.ascontiguousarray(route.path.xy[:, 0]), rpy=np.ascontiguousarray(route.path.xy[:, 1]),
@@ -134,7 +134,7 @@ class GameContext:
             mp_s=mp_s, mp_l=mp_l, mp_ok=mp_ok, mp_off=mp_off,
             LO=tables.LO, HI=tables.HI, PRES=tables.PRES, CERT=tables.CERT,
             off=tables.off, i0=tables.i0, nw=tables.nw, **paths)
-        n_m = 4 * (MAX_BANDS + 1)
+        n_m = len(LONGITUDINALS) * (MAX_BANDS + 1)
         n_t = mp.horizon_steps + int(np.ceil(v_cap / -limits.a_lon_min / mp.dt)) + 4
         nk = len(graph)
         pmax = kc.path_lane.shape[1]

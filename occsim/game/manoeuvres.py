@@ -1,6 +1,6 @@
 """The ego's family of evasive manoeuvres and their rollouts to the invariant safe set Ω.
 
-A manoeuvre is a longitudinal profile (max brake, mild brake, hold, max accel, speed kept in
+A manoeuvre is a longitudinal profile (max, mild or gentle brake, hold, max accel, speed kept in
 [0, v_cap]) times a lateral target (the centre of the lane the ego is in, or of any lane of
 its own direction). The lateral move is a cubic Hermite from the current (l, v_lat) to
 (target, 0) whose duration is the shortest one keeping |a_lat| <= a_lat and the heading
@@ -29,16 +29,21 @@ class Longitudinal(Enum):
 
     MAX_BRAKE = "max_brake"
     MILD_BRAKE = "mild_brake"
+    GENTLE_BRAKE = "gentle_brake"
     HOLD = "hold"
     MAX_ACCEL = "max_accel"
 
     def accel(self, limits: EgoLimits) -> float:
         """Commanded acceleration [m/s^2]."""
         return {Longitudinal.MAX_BRAKE: limits.a_lon_min, Longitudinal.MILD_BRAKE: limits.a_lon_min / 2,
+                Longitudinal.GENTLE_BRAKE: limits.a_lon_min / 4,
                 Longitudinal.HOLD: 0.0, Longitudinal.MAX_ACCEL: limits.a_lon_max}[self]
 
 
-LONGITUDINALS = (Longitudinal.MAX_BRAKE, Longitudinal.MILD_BRAKE, Longitudinal.HOLD, Longitudinal.MAX_ACCEL)
+# the gentle brake matters when a lateral move is long (pulling back in from the oncoming
+# lane): a harder brake stops the ego before the move can end within the heading bound
+LONGITUDINALS = (Longitudinal.MAX_BRAKE, Longitudinal.MILD_BRAKE, Longitudinal.GENTLE_BRAKE, Longitudinal.HOLD,
+                 Longitudinal.MAX_ACCEL)
 
 
 class RolloutStatus(IntEnum):

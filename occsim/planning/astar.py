@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import heapq
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -56,71 +56,6 @@ class SearchResult:
         """The numbers a planner reports for the trace."""
         return {"nodes_expanded": self.expanded, "nodes_generated": self.generated,
                 "search_ms": self.elapsed_ms, "plan_complete": self.complete}
-
-
-def constant_seeds(spec: LatticeSpec, previous: list[tuple[float, float]] | None = None) -> list[list[tuple[float, float]]]:
-    """Whole-horizon seeds: hold each longitudinal acceleration of the lattice with no lateral
-    motion, and (first) the previous plan's remaining actions continued by its last one."""
-    n = spec.horizon_steps
-    out = []
-    if previous:
-        out.append((list(previous) + [previous[-1]] * n)[:n])
-        out.append((list(previous) + [(spec.a_lon[0], 0.0)] * n)[:n])
-    out.extend([[(a, 0.0)] * n for a in sorted(spec.a_lon, reverse=True)])
-    return out
-
-
-def _lateral_step(l: float, v: float, target: float, spec: LatticeSpec, dt: float, gentle: bool = False) -> float:
-    """The lattice lateral acceleration that heads for ``target`` fastest without overshoot:
-    brake laterally once the stopping distance reaches the remaining offset. ``gentle``
-    keeps to the smallest lateral acceleration and half the lateral speed (edging out)."""
-    best, best_err = 0.0, np.inf
-    small = min((abs(a) for a in spec.a_lat if a != 0), default=0.0)
-    for a in spec.a_lat:
-        v1 = v + a * dt
-        if abs(v1) > spec.v_lat_max + 1e-9 or (gentle and (abs(a) > small + 1e-9 or abs(v1) > spec.v_lat_max / 2 + 1e-9)):
-            continue
-        l1 = l + v * dt + 0.5 * a * dt * dt
-        a_stop = max(abs(x) for x in spec.a_lat) or 1.0
-        stop = l1 + np.sign(v1) * v1 * v1 / (2 * a_stop)
-        err = abs(stop - target) + 1e-3 * abs(a)
-        if err < best_err - 1e-12:
-            best, best_err = a, err
-    return best
-
-
-def lateral_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], a_lons: tuple[float, ...],
-                  v_cap: Callable[[float], float], stages: list[tuple[float, int, float]] | None = None
-                  ) -> list[list[tuple[float, float]]]:
-    """Seeds that move to each lateral target (e.g. the centre of another lane) and stay,
-    while accelerating at each of ``a_lons`` as far as the speed cap allows.
-
-    ``stages`` adds two-stage seeds ``(first_target, steps, a_first)``: hold ``a_first`` while
-    edging to ``first_target`` for ``steps`` steps, then go to the final target — the
-    "edge out for a look, then commit" motion of active perception.
-    """
-    dt = spec.step_s
-    out = []
-    plans = [(target, a_req, None) for target in targets for a_req in a_lons]
-    plans += [(target, a_req, st) for target in targets for a_req in a_lons[:1] for st in (stages or ())]
-    for target, a_req, stage in plans:
-        if True:
-            s, l, v, vl = root.s, root.l, root.v_lon, root.v_lat
-            seq = []
-            for k in range(spec.horizon_steps):
-                cap = v_cap(s)
-                goal, want = target, a_req
-                if stage is not None and k < stage[1]:
-                    goal, want = stage[0], stage[2]
-                a = max([a for a in spec.a_lon if a <= want + 1e-9 and v + a * dt <= cap + 1e-9] or [min(spec.a_lon)])
-                al = _lateral_step(l, vl, goal, spec, dt, gentle=stage is not None and k < stage[1])
-                seq.append((a, al))
-                s += max(v * dt + 0.5 * a * dt * dt, 0.0)
-                v = max(v + a * dt, 0.0)
-                l += vl * dt + 0.5 * al * dt * dt
-                vl += al * dt
-            out.append(seq)
-    return out
 
 
 def max_progress(v0: float, v_cap: float, a_max: float, t: float) -> float:

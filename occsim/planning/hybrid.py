@@ -16,7 +16,7 @@ from occsim.planning.clearance import EdgeChecker, lane_penalty
 from occsim.planning.context import PlanningContext
 from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
 from occsim.planning.plan import Plan
-from occsim.planning.world import AdversaryReach, WorldView, merge_shadows
+from occsim.planning.world import AdversaryReach, WorldView, merge_shadows, observed_bodies
 
 
 class _NodeSets:
@@ -65,7 +65,9 @@ class HybridPlanner(ModeMachinePlanner):
                 else:
                     cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, parent.state.t - t0, view.obstacles)
                     posterior = sets.prior.observe(cleared)
-                sets.children = posterior.propagate(dt)
+                # the children's prior also knows the observed vehicles' predicted bodies free
+                sets.children = posterior.propagate(dt).observe(
+                    observed_bodies(view.obstacles, ctx.graph, (parent.k + 1) * dt))
             prior = sets.children
             shadows = merge_shadows(prior.as_arrays(), adversaries_at(parent.k + 1))
             if not plan_safe(child, shadows, view.obstacles, ctx.game):

@@ -10,7 +10,8 @@ import numpy as np
 
 from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoState
-from occsim.game.hidden import HiddenSet
+from occsim.game.hidden import HiddenSet, VisibleIntervals
+from occsim.game.lane_graph import LaneGraph
 from occsim.game.observed import Observed
 from occsim.game.shadows import ShadowArrays
 
@@ -78,3 +79,21 @@ def merge_shadows(a: ShadowArrays, b: ShadowArrays) -> ShadowArrays:
     return ShadowArrays(lane=np.concatenate([a.lane, b.lane]), lo=np.concatenate([a.lo, b.lo]),
                         hi=np.concatenate([a.hi, b.hi]), v_hi=np.concatenate([a.v_hi, b.v_hi]),
                         open_rear=np.concatenate([a.open_rear, b.open_rear]))
+
+
+def observed_bodies(obstacles: Observed, graph: LaneGraph, tau: float) -> VisibleIntervals:
+    """The lane intervals under the observed vehicles' bodies ``tau`` [s] ahead on their
+    constant-speed predictions. No hidden vehicle can be there: it would overlap the observed
+    one. This is the prediction the ego's collision checks already rely on; a planner's node
+    credits it where the node's own field of view (Theorem 1: up to its parent) does not
+    reach, e.g. an occluding truck that hides its own body and the road it is moving into."""
+    spans: dict[str, list[tuple[float, float]]] = {}
+    for k, c, v, length in zip(obstacles.lane, obstacles.lane_s, obstacles.speed, obstacles.length):
+        if k < 0:
+            continue
+        lane = graph.lanes[int(k)]
+        c = c + v * tau
+        lo, hi = max(c - length / 2, 0.0), min(c + length / 2, lane.length)
+        if lo < hi:
+            spans.setdefault(lane.id, []).append((lo, hi))
+    return VisibleIntervals.from_mapping(graph, {lid: np.array(iv) for lid, iv in spans.items()})

@@ -8,7 +8,7 @@ import pytest
 
 from _game_fixtures import context, corners, ego_poses, rects_overlap
 from occsim.game.ego import EgoState
-from occsim.game.manoeuvres import Longitudinal, RolloutStatus, roll_out
+from occsim.game.manoeuvres import LONGITUDINALS, Longitudinal, RolloutStatus, roll_out
 from occsim.game.observed import Observed
 from occsim.game.safe_set import inv_safe_state
 
@@ -149,5 +149,5 @@ def test_lane_keeping_in_omega_collapses_to_braking():
     """In Ω already, every lane-keeping profile is the Ω policy: brake to a stop now."""
     ctx = context("summit")
     ro = roll_out(EgoState(100.0, 0.0, 30.0), None, ctx)
-    assert list(ro.status) == [RolloutStatus.FEASIBLE] + [RolloutStatus.DUPLICATE] * 3
+    assert list(ro.status) == [RolloutStatus.FEASIBLE] + [RolloutStatus.DUPLICATE] * (len(LONGITUDINALS) - 1)
     assert ro.s[0, ro.n_steps[0] - 1] == pytest.approx(100.0 + 30.0 ** 2 / 16.0)

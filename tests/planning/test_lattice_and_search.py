@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from occsim.game.ego import EgoLimits, EgoState
-from occsim.planning.astar import constant_seeds, max_progress, search
+from occsim.planning.astar import max_progress, search
+from occsim.planning.seeds import constant_seeds
 from occsim.planning.base import integrate
 from occsim.planning.lattice import LatticeSpec, edge_actions, expand, rollout_edge
 from occsim.planning.plan import Plan, follow

@@ -1,0 +1,86 @@
+"""The paper's qualitative outcomes on the built-in scenarios, with real SUMO (issue 6).
+
+Each (scenario, planner) episode runs once per session and the tests read its summary, the
+fields a user reads in ``summary.json``. Outcomes this version does not reach yet are strict
+xfails with the measured reason, so that they fail loudly the day they start to hold.
+"""
+
+from functools import lru_cache
+
+import pytest
+
+from occsim.experiments.episode import run_episode
+from occsim.planning.base import PlannerKind
+from occsim.scenarios.loader import load_scenario
+
+
+@lru_cache(maxsize=None)
+def outcome(scenario: str, planner: str, overrides: tuple[str, ...] = ()) -> dict:
+    return run_episode(load_scenario(scenario, overrides), PlannerKind(planner)).summary
+
+
+SAFE = ["hybrid", "baseline"]
+SCENARIOS = ["summit", "summit_obstacle", "junction_pass", "junction_yield", "overtake_complete", "overtake_abort"]
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS)
+@pytest.mark.parametrize("planner", SAFE)
+def test_safe_planners_never_collide(scenario, planner):
+    s = outcome(scenario, planner)
+    assert not s["collided"] and s["sumo_collisions"] == 0, s["collision_with"]
+
+
+def test_summit_hybrid_is_clearly_faster_over_the_crest():
+    hybrid, baseline = outcome("summit", "hybrid"), outcome("summit", "baseline")
+    assert hybrid["speed_at_crest_mps"] >= baseline["speed_at_crest_mps"] + 3.0
+    assert hybrid["progress_m"] > baseline["progress_m"]
+
+
+@pytest.mark.parametrize("planner", SAFE)
+def test_summit_obstacle_both_stop_in_time(planner):
+    # the baseline is so slow over the crest that it needs longer than the built-in's 22 s
+    s = outcome("summit_obstacle", planner, ("duration_s=32",))
+    assert s["min_speed_mps"] < 0.1 and not s["collided"] and not s["goal_reached"]
+
+
+def test_junction_late_pursuer_baseline_stops_hybrid_passes():
+    hybrid, baseline = outcome("junction_pass", "hybrid"), outcome("junction_pass", "baseline")
+    assert baseline["stopped_before_junction"] is True and not baseline["goal_reached"]
+    assert hybrid["stopped_before_junction"] is False and hybrid["goal_reached"]
+    assert hybrid["min_speed_mps"] > 3.0
+
+
+def test_junction_early_pursuer_hybrid_stops_for_it():
+    s = outcome("junction_yield", "hybrid")
+    assert s["stopped_before_junction"] is True and s["pursuer_detected_time_s"] is not None
+
+
+@pytest.mark.xfail(strict=True, reason="from its stop 3 m before the junction the ego sees ~20 m of the near "
+                                       "lane past the trucks; crossing from rest needs ~40 m at 15 m/s, so "
+                                       "a sound planner cannot go and there is no creeping in this version")
+def test_junction_early_pursuer_hybrid_then_proceeds():
+    assert outcome("junction_yield", "hybrid")["goal_reached"]
+
+
+@pytest.mark.parametrize("scenario", ["overtake_complete", "overtake_abort"])
+def test_overtaking_baseline_stays_behind_the_truck(scenario):
+    assert outcome(scenario, "baseline")["overtake_completed"] is False
+
+
+@pytest.mark.xfail(strict=True, reason="the hybrid's plans that pull out are rejected alongside the truck: a "
+                                       "hidden vehicle just ahead of the truck may be stopped, and the "
+                                       "abort's final stop behind the truck is not proven clear of it")
+def test_overtaking_late_oncoming_hybrid_completes():
+    assert outcome("overtake_complete", "hybrid")["overtake_completed"] is True
+
+
+@pytest.mark.xfail(strict=True, reason="as above: the hybrid never pulls out, so it has nothing to abort")
+def test_overtaking_early_oncoming_hybrid_edges_out_and_aborts():
+    s = outcome("overtake_abort", "hybrid")
+    assert s["max_lateral_m"] > 0.5 and s["overtake_completed"] is False
+
+
+def test_naive_planner_is_caught_colliding():
+    """Treating unseen space as empty must fail somewhere the safe planners do not."""
+    collided = [sc for sc in ("summit_obstacle", "junction_yield", "overtake_abort") if outcome(sc, "naive")["collided"]]
+    assert collided

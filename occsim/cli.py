@@ -188,7 +188,7 @@ def build_parser() -> argparse.ArgumentParser:
     pp.add_argument("--out", help="output folder (default results/paper)")
     pp.add_argument("--experiment", help="experiment TOML (default experiments/paper.toml)")
     pp.add_argument("--no-sweep", action="store_true", help="skip the traffic density sweep")
-    pp.add_argument("--no-animation", action="store_true", help="skip the bird's-eye GIFs")
+    pp.add_argument("--no-animation", action="store_true", help="skip the bird's-eye GIFs and snapshots")
     pp.set_defaults(func=_cmd_paper)
 
     c = sub.add_parser("campaign", help="adversarial campaign over the hidden set (+ falsification search); "

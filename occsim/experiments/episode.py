@@ -6,6 +6,7 @@ import math
 import time
 from functools import lru_cache
 from dataclasses import dataclass
+from typing import Callable
 from pathlib import Path
 
 import numpy as np
@@ -120,7 +121,10 @@ def overtook(route: Route, first: Snapshot, last: Snapshot, start_s: float, end_
 
 
 def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
-                fcd_file: Path | None = None, record_scene: bool = False) -> EpisodeResult:
+                fcd_file: Path | None = None, record_scene: bool = False,
+                observer: Callable[[WorldView, PlanningContext], None] | None = None) -> EpisodeResult:
+    """Run one episode. ``observer``, if given, sees what the planner sees at every planning
+    tick (for figures that need the hidden set or the game, which the trace does not keep)."""
     wall0 = time.perf_counter()
     net = cached_network(scenario.net_file)
     route = build_route(net, scenario.ego.route)
@@ -169,6 +173,8 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                                   visibility=perceived.visibility)
                 obs = Observation(t=snap.t, ego=state, speed_limit=world.speed_limit,
                                   visibility=perceived.visibility, world=world)
+                if observer is not None:
+                    observer(world, planning)
                 t0 = time.perf_counter()
                 decision = planner.tick(obs, dt)
                 plan_ms = (time.perf_counter() - t0) * 1e3

@@ -70,6 +70,29 @@ def animations(experiment: Experiment, runs: pd.DataFrame, out_dir: Path) -> lis
     return paths
 
 
+#: bird's-eye snapshots with the hidden set and danger zone (paper Fig. 8): scenario, planner,
+#: times [s]; drawn when the experiment runs that pair
+SNAPSHOTS = (("junction_pass", "hybrid", (3.0, 4.5, 5.5)), ("junction_yield", "hybrid", (3.0, 4.0, 6.0)))
+
+
+def snapshots(experiment: Experiment, out_dir: Path) -> list[Path]:
+    """Draw ``SNAPSHOTS`` for the pairs the experiment ran (first seed). The hidden set and
+    the danger zone are not in the traces, so each is simulated once more, in this process
+    (the batch's workers are closed by now)."""
+    from occsim.experiments.grid import load_scenario_values
+    from occsim.experiments.snapshots import snapshot_figure
+
+    paths = []
+    for scenario, planner, times in SNAPSHOTS:
+        spec = next((r for r in experiment.runs if r.scenario == scenario and r.planner.value == planner), None)
+        if spec is None:
+            continue
+        sc = load_scenario_values(spec.scenario_path, spec.overrides)
+        paths.append(snapshot_figure(sc, spec.planner, times, out_dir / FIGURES / f"snapshot_{scenario}_{planner}.png",
+                                     title=f"{scenario} / {planner}", seed=spec.seed))
+    return paths
+
+
 def code_version() -> str:
     """``git describe`` of the source tree the job ran on ("unknown" outside a checkout)."""
     import subprocess
@@ -114,6 +137,13 @@ def readme_text(experiment: Experiment, batch: BatchResult, summary: pd.DataFram
         lines += ["## Velocity vs progress (paper Figs. 5, 7, 10)", ""]
         lines += [f"![{p.stem}]({p.as_posix()})" for p in velocity]
         lines.append("")
+    snaps = [p for p in rel if p.name.startswith("snapshot_")]
+    if snaps:
+        lines += ["## Snapshots with the hidden set and danger zone (paper Fig. 8)", "",
+                  "Red: the tracked hidden set; hatched: where a pursuer's rear at the lane's top speed "
+                  "would be in the danger zone of the ego's state (no evasive manoeuvre escapes it). The "
+                  "plan is safe while the two stay apart.", ""]
+        lines += [f"![{p.stem}]({p.as_posix()})" for p in snaps] + [""]
     gifs = [p for p in rel if p.suffix == ".gif"]
     if gifs:
         lines += ["## Episodes (bird's-eye)", ""] + [f"![{p.stem}]({p.as_posix()})" for p in gifs] + [""]
@@ -152,6 +182,7 @@ def run_paper(runner, out_dir: Path = DEFAULT_OUT, experiment_path: Path = PAPER
         write_report(sweep.table, sweep.out_dir)
         figures += sweep_figures(sweep.table, out_dir / FIGURES)
     if animate:
+        figures += snapshots(experiment, out_dir)
         figures += animations(experiment, batch.table, out_dir)
     readme = readme_text(experiment, batch, summary, findings, figures, out_dir, sweep)
     atomic_write_bytes(out_dir / "README.md", readme.encode())

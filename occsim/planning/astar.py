@@ -16,7 +16,7 @@ from typing import Callable
 import numpy as np
 
 from occsim.game.ego import EgoState
-from occsim.planning.lattice import LatticeSpec, expand, node_key
+from occsim.planning.lattice import LatticeSpec, expand, expand_one, node_key
 
 
 @dataclass(eq=False)
@@ -98,10 +98,10 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     def child_of(node: Node, act) -> Node | None:
         st = node.state
         cap = v_cap(st.s)
-        row = expand(st, np.asarray([act], dtype=float), dt, cap)[0]
+        row = expand_one(st, float(act[0]), float(act[1]), dt, cap)
         if not row[4] or abs(row[3]) > spec.v_lat_max + 1e-9:
             return None
-        child = EgoState(s=float(row[0]), l=float(row[1]), v_lon=float(row[2]), v_lat=float(row[3]), t=st.t + dt)
+        child = EgoState(s=row[0], l=row[1], v_lon=row[2], v_lat=row[3], t=st.t + dt)
         a = (float(act[0]), float(act[1]))
         ok, payload = accept(node, child, a)
         if not ok:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -81,12 +83,17 @@ class PlanningContext:
             l_lo=cross.road_lo + half_w, l_hi=cross.road_hi - half_w,
             grid_s0=float(game.grid.s0), grid_ds=float(game.grid.ds))
 
+    @cached_property
+    def _limits(self) -> tuple[list[float], list[float]]:
+        return [float(x) for x in self.limit_starts], [float(x) for x in self.limit_values]
+
+    # scalar paths (called per search node): plain Python beats numpy on one value
     def speed_limit(self, s: float) -> float:
-        k = int(np.clip(np.searchsorted(self.limit_starts, s, side="right") - 1, 0, len(self.limit_values) - 1))
-        return float(self.limit_values[k])
+        starts, values = self._limits
+        return values[min(max(bisect.bisect_right(starts, s) - 1, 0), len(values) - 1)]
 
     def lateral_band(self, s: float) -> tuple[float, float]:
-        i = int(np.clip((s - self.grid_s0) / self.grid_ds, 0, len(self.l_lo) - 1))
+        i = int(min(max((s - self.grid_s0) / self.grid_ds, 0), len(self.l_lo) - 1))
         return float(self.l_lo[i]), float(self.l_hi[i])
 
     def predicted_cleared(self, s: float, l: float, tau: float, obstacles: Observed,

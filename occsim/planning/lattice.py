@@ -73,6 +73,20 @@ def expand(state: EgoState, actions: np.ndarray, dt: float, v_cap: float) -> np.
     return out
 
 
+def expand_one(state: EgoState, a_lon: float, a_lat: float, dt: float, v_cap: float
+               ) -> tuple[float, float, float, float, bool]:
+    """``expand`` for one action in plain floats (the per-child path of the search, where a
+    one-row numpy call costs more than the arithmetic): s, l, v_lon, v_lat, feasible."""
+    v0 = state.v_lon
+    v1 = v0 + a_lon * dt
+    ds = v0 * dt + 0.5 * a_lon * dt * dt
+    if v1 < 0:
+        ds = v0 * v0 / (-2 * a_lon) if a_lon < 0 else 0.0
+        v1 = 0.0
+    vl = state.v_lat
+    return (state.s + ds, state.l + (vl * dt + 0.5 * a_lat * dt * dt), v1, vl + a_lat * dt, v1 <= v_cap + 1e-9)
+
+
 def rollout_edge(state: EgoState, a_lon: float, a_lat: float, dt: float, tick: float) -> np.ndarray:
     """Intermediate states of one edge every ``tick`` seconds (excluding the start):
     (K, 4) s, l, v_lon, v_lat. The mode machine drives these exactly at the 0.1 s tick."""

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -34,13 +36,22 @@ class Route:
     def length(self) -> float:
         return self.path.length
 
+    @cached_property
+    def _starts_list(self) -> list[float]:
+        return [float(x) for x in self.lane_start_s]
+
+    def _starts(self) -> list[float]:
+        return self._starts_list
+
     def lane_index_at(self, s) -> np.ndarray:
         """Index into ``lane_ids`` of the route lane at path arc length ``s``."""
         return np.clip(np.searchsorted(self.lane_start_s, s, side="right") - 1, 0, len(self.lane_ids) - 1)
 
     def lane_at(self, s: float) -> tuple[str, float]:
         """(lane id, arc length along that lane) at path arc length ``s``."""
-        k = int(self.lane_index_at(s))
+        # scalar path (called per search node): bisect on a list beats numpy on one value
+        starts = self._starts()
+        k = min(max(bisect.bisect_right(starts, float(s)) - 1, 0), len(self.lane_ids) - 1)
         return self.lane_ids[k], float(s - self.lane_start_s[k])
 
     def path_s(self, lane_id: str, lane_s: float) -> float:

@@ -11,6 +11,7 @@ import numpy as np
 from occsim.game.closed_loop import closed_loop_verdicts
 from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoState
+from occsim.game.manoeuvres import Manoeuvre
 from occsim.game.safe_set import inv_safe_state
 from occsim.game.shadows import ShadowArrays
 from occsim.planning.base import Decision, Mode, Observation, Planner
@@ -43,6 +44,8 @@ class ModeMachinePlanner(Planner):
         self.plan: Plan | None = None
         self.t_replan = -np.inf
         self.last_info: dict = {}
+        # the escape manoeuvre committed to in ClosedLoop and the state it started from
+        self.escape: tuple[Manoeuvre, EgoState] | None = None
 
     def _previous_actions(self, view: WorldView) -> list[tuple[float, float]] | None:
         return remaining_actions(self.plan, view.t)
@@ -56,15 +59,28 @@ class ModeMachinePlanner(Planner):
         """Whether moving to ``nxt`` (one tick ahead) keeps the planner's safety guarantee."""
 
     def _closed_loop(self, view: WorldView, dt: float) -> tuple[EgoState, float, float, bool]:
+        """PlayClosedLoop for one tick. A manoeuvre proven to escape is committed to: the
+        family is not closed under time shifts (from a state part-way along a manoeuvre its
+        own continuation may no longer be a member, e.g. a hard stop still re-centring hits
+        the heading bound), so re-choosing from scratch every tick could drop the only
+        escape. A fresh choice replaces the committed one only when it is itself proven;
+        staying committed is sound because new observations only remove pursuer states."""
         ctx = self.ctx
         shadows = threat_shadows(view, ctx, 0.0)
         verdict = closed_loop_verdicts(view.ego, nearest_adversary(view), shadows, view.obstacles, ctx.game)
-        m = verdict.manoeuvre
-        s, l, v, vl = m.states(view.ego, np.array([dt]))
+        if verdict.safe or self.escape is None:
+            m, start = verdict.manoeuvre, view.ego
+            if verdict.safe:
+                self.escape = (m, start)
+            safe = verdict.safe
+        else:
+            m, start = self.escape
+            safe = True
+        s, l, v, vl = m.states(start, np.array([view.t + dt - start.t]))
         nxt = EgoState(s=float(s[0]), l=float(l[0]), v_lon=float(v[0]), v_lat=float(vl[0]), t=view.ego.t + dt)
         a_lon = (nxt.v_lon - view.ego.v_lon) / dt
         a_lat = (nxt.v_lat - view.ego.v_lat) / dt
-        return nxt, a_lon, a_lat, verdict.safe
+        return nxt, a_lon, a_lat, safe
 
     def tick(self, obs: Observation, dt: float) -> Decision:
         view: WorldView = obs.world
@@ -83,9 +99,11 @@ class ModeMachinePlanner(Planner):
                                 plan=self.plan.waypoints(), info=info)
             self.mode = Mode.CLOSED_LOOP
             self.plan = None
+            self.escape = None
         nxt, a_lon, a_lat, safe = self._closed_loop(view, dt)
         info["closed_loop_safe"] = safe
         if inv_safe_state(nxt, view.obstacles, self.ctx.game):
             self.mode = Mode.OPEN_LOOP
             self.t_replan = -np.inf
+            self.escape = None
         return Decision(next_state=nxt, a_lon=a_lon, a_lat=a_lat, mode=Mode.CLOSED_LOOP, info=info)

@@ -137,7 +137,7 @@ def test_saved_safe_planner_collisions_stay_fixed(runner, tmp_path):
     for path in REGRESSIONS:
         planner, seed = re.search(r"--planner (\w+) --seed (\d+)", path.read_text()).groups()
         specs.append(RunSpec(path.stem, PlannerKind(planner), int(seed), (), str(path)))
-    assert len(specs) >= 3 and {s.planner for s in specs} == {PlannerKind.BASELINE}
+    assert len(specs) >= 4 and {s.planner for s in specs} == {PlannerKind.BASELINE, PlannerKind.HYBRID}
     table = run_batch(Experiment("regressions", "", tuple(specs), (), tmp_path / "none"), tmp_path, runner,
                       progress=False).table
     assert (table["status"] == "ok").all(), table["error"].tolist()

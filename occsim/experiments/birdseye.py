@@ -31,10 +31,13 @@ STYLE = {
 }
 
 
-def lane_ribbon(lane, spacing: float = 2.0) -> np.ndarray:
-    """(K, 2) outline of a lane's surface: right edge forward, left edge back [m]."""
+def lane_ribbon(lane, spacing: float = 2.0, lo: float = 0.0, hi: float | None = None) -> np.ndarray:
+    """(K, 2) outline of a lane's surface between arc lengths ``lo`` and ``hi`` (default: all
+    of it): right edge forward, left edge back [m]."""
     c = lane.centre
-    s = np.unique(np.concatenate([c.resample(spacing), c.s, [c.length]]))
+    lo, hi = max(lo, 0.0), c.length if hi is None else min(hi, c.length)
+    inner = c.resample(spacing)
+    s = np.unique(np.concatenate([inner[(inner > lo) & (inner < hi)], c.s[(c.s > lo) & (c.s < hi)], [lo, hi]]))
     half = 0.5 * lane.width
     right = c.position(s, -half)
     left = c.position(s, half)

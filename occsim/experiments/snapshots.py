@@ -87,16 +87,6 @@ def capture(scenario: Scenario, planner: PlannerKind, times: tuple[float, ...], 
     return kept, result.trace, result.scene
 
 
-def lane_segment(lane, lo: float, hi: float, spacing: float = 1.0) -> np.ndarray:
-    """(K, 2) outline of the part [lo, hi] of a lane's surface [m]."""
-    c = lane.centre
-    lo, hi = max(lo, 0.0), min(hi, c.length)
-    s = np.unique(np.concatenate([np.arange(lo, hi, spacing), [hi]]))
-    right = c.position(s, -0.5 * lane.width)
-    left = c.position(s, 0.5 * lane.width)
-    return np.vstack([right, left[::-1]])
-
-
 def snapshot_figure(scenario: Scenario, planner: PlannerKind, times: tuple[float, ...], path: Path,
                     title: str = "", view_m: float = 110.0, seed: int = 0) -> Path:
     """One panel per time: road, buildings, vehicles, FOV, hidden set (red) and danger zone
@@ -104,7 +94,7 @@ def snapshot_figure(scenario: Scenario, planner: PlannerKind, times: tuple[float
     from matplotlib.patches import Patch, Polygon
 
     from occsim.experiments.animation import _fov, _vehicle_patches, building_polygons
-    from occsim.experiments.birdseye import STYLE, draw_birdseye
+    from occsim.experiments.birdseye import STYLE, draw_birdseye, lane_ribbon
     from occsim.experiments.figures import new_figure
     from occsim.perception.occluders import Occluders
     from occsim.road.footprint import rectangle_corners
@@ -123,11 +113,11 @@ def snapshot_figure(scenario: Scenario, planner: PlannerKind, times: tuple[float
         others = by_time.get(round(float(m.t), 6))
 
         def hidden_layer(a, m=m):
-            return [a.add_patch(Polygon(lane_segment(net.lane(lid), lo, hi), closed=True, **STYLE["hidden"]))
+            return [a.add_patch(Polygon(lane_ribbon(net.lane(lid), 1.0, lo, hi), closed=True, **STYLE["hidden"]))
                     for lid, lo, hi in m.hidden]
 
         def danger_layer(a, m=m):
-            return [a.add_patch(Polygon(lane_segment(net.lane(lid), lo, hi), closed=True, **STYLE["danger"]))
+            return [a.add_patch(Polygon(lane_ribbon(net.lane(lid), 1.0, lo, hi), closed=True, **STYLE["danger"]))
                     for lid, iv in m.danger.items() for lo, hi in iv]
 
         fov = _fov(others, statics, ego_row["x"], ego_row["y"], scenario.sensor.range_m)
@@ -139,10 +129,9 @@ def snapshot_figure(scenario: Scenario, planner: PlannerKind, times: tuple[float
         ax.set_xticks([])
         ax.set_yticks([])
         ax.set_title(f"t = {m.t:.1f} s, v = {m.ego.v_lon:.1f} m/s", fontsize=9)
-    handles = [Patch(**{k: v for k, v in STYLE["fov"].items() if k != "zorder"}, label="field of view"),
-               Patch(**{k: v for k, v in STYLE["hidden"].items() if k != "zorder"}, label="hidden set"),
-               Patch(**{k: v for k, v in STYLE["danger"].items() if k != "zorder"},
-                     label="danger zone (pursuer rear, top speed)")]
+    labels = {"fov": "field of view", "hidden": "hidden set", "danger": "danger zone (pursuer rear, top speed)"}
+    handles = [Patch(**{k: v for k, v in STYLE[layer].items() if k != "zorder"}, label=text)
+               for layer, text in labels.items()]
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)

@@ -14,7 +14,7 @@ import numpy as np
 
 from occsim.game.ego import EgoState
 from occsim.planning.context import PlanningContext
-from occsim.planning.lattice import LatticeSpec
+from occsim.planning.lattice import LatticeSpec, expand_one
 from occsim.planning.world import WorldView
 
 Actions = list[tuple[float, float]]
@@ -33,11 +33,9 @@ def constant_seeds(spec: LatticeSpec, previous: Actions | None = None) -> list[A
 
 
 def _advance(st: EgoState, a: float, al: float, dt: float) -> EgoState:
-    """One edge of constant (a, al); the speed stops at zero rather than reversing."""
-    t_move = dt if st.v_lon + a * dt >= 0 else st.v_lon / -a
-    ds = st.v_lon * t_move + 0.5 * a * t_move * t_move
-    return EgoState(s=st.s + ds, l=st.l + st.v_lat * dt + 0.5 * al * dt * dt, v_lon=max(st.v_lon + a * dt, 0.0),
-                    v_lat=st.v_lat + al * dt, t=st.t + dt)
+    """One lattice edge (the search's own kinematics; the speed cap is the caller's concern)."""
+    s, l, v, vl, _ = expand_one(st, a, al, dt, np.inf)
+    return EgoState(s=s, l=l, v_lon=v, v_lat=vl, t=st.t + dt)
 
 
 def _a_lon_towards(spec: LatticeSpec, v: float, want: float, cap: float) -> float:

@@ -37,11 +37,8 @@ class Route:
         return self.path.length
 
     @cached_property
-    def _starts_list(self) -> list[float]:
-        return [float(x) for x in self.lane_start_s]
-
     def _starts(self) -> list[float]:
-        return self._starts_list
+        return [float(x) for x in self.lane_start_s]
 
     def lane_index_at(self, s) -> np.ndarray:
         """Index into ``lane_ids`` of the route lane at path arc length ``s``."""
@@ -50,8 +47,7 @@ class Route:
     def lane_at(self, s: float) -> tuple[str, float]:
         """(lane id, arc length along that lane) at path arc length ``s``."""
         # scalar path (called per search node): bisect on a list beats numpy on one value
-        starts = self._starts()
-        k = min(max(bisect.bisect_right(starts, float(s)) - 1, 0), len(self.lane_ids) - 1)
+        k = min(max(bisect.bisect_right(self._starts, float(s)) - 1, 0), len(self.lane_ids) - 1)
         return self.lane_ids[k], float(s - self.lane_start_s[k])
 
     def path_s(self, lane_id: str, lane_s: float) -> float:

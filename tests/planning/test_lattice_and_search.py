@@ -116,3 +116,16 @@ def test_following_a_plan_at_the_tick_reproduces_its_waypoints():
             w = states[(k + 1) // 5]
             assert (cur.s, cur.l, cur.v_lon, cur.v_lat) == pytest.approx((w.s, w.l, w.v_lon, w.v_lat), abs=1e-9)
     assert follow(plan, cur, 0.1, 30.0) is None
+
+
+def test_one_action_expansion_is_the_vectorised_one():
+    """The search's scalar per-child path and the vectorised expansion are one kinematics."""
+    from occsim.planning.lattice import expand_one
+
+    spec = LatticeSpec()
+    acts = edge_actions(spec, EgoLimits())
+    for st in (EgoState(10.0, 0.3, 0.0, 0.0), EgoState(10.0, -0.2, 1.5, 0.5), EgoState(50.0, 1.0, 14.0, -1.0)):
+        rows = expand(st, acts, spec.step_s, 15.0)
+        for row, (a, al) in zip(rows, acts):
+            one = expand_one(st, float(a), float(al), spec.step_s, 15.0)
+            assert one[:4] == pytest.approx(tuple(row[:4]), abs=1e-12) and one[4] == bool(row[4])

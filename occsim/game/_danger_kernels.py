@@ -26,7 +26,7 @@ INF = np.inf
 # a call then unboxes one pointer each instead of type-checking dozens of arrays (a tuple of
 # ~40 arrays costs ~30 us per call in dispatch alone), and StructRef signatures can be cached.
 CONTEXT_FIELDS = (
-    "fp", "grid", "acc", "rpx", "rpy", "rps",
+    "fp", "grid", "acc", "acc_floor", "rpx", "rpy", "rps",
     "n_band", "band_c", "band_h", "band_own", "road_lo", "road_hi",
     "om_valid", "om_run", "om_slot",
     "lpx", "lpy", "lps", "lvoff", "lane_slot", "lane_vmax",
@@ -384,6 +384,20 @@ def _psi_bin(psi, psi_max, n_psi):
 
 
 @njit(cache=True, inline="always")
+def lon_floor(s0, v0, a, vcap, vf, t):
+    """Like ``lon_const``, but braking stops at the floor speed vf, which is then held (a
+    start below vf is held as it is)."""
+    if a < 0.0 and vf > 0.0:
+        if v0 <= vf:
+            return s0 + v0 * t, v0
+        t1 = (v0 - vf) / (-a)
+        if t <= t1:
+            return s0 + v0 * t + 0.5 * a * t * t, v0 + a * t
+        return s0 + v0 * t1 + 0.5 * a * t1 * t1 + vf * (t - t1), vf
+    return lon_const(s0, v0, a, vcap, t)
+
+
+@njit(cache=True, inline="always")
 def lon_const(s0, v0, a, vcap, t):
     """Constant acceleration ``a`` with the speed kept in [0, vcap] (a speed above vcap is held)."""
     if a > 0.0:
@@ -503,7 +517,7 @@ def _hermite_unit_inv(f):
 
 
 @njit(cache=True)
-def _lat_duration(fp, s0, v0, a_eff, l0, vlat0, lt, delay):
+def _lat_duration(fp, s0, v0, a_eff, vf, l0, vlat0, lt, delay):
     """Shortest duration of the lateral move starting at ``delay`` that keeps |a_lat| within
     the bound and the heading deviation within tan(psi_max), or -1."""
     A = fp[P_A_LAT]
@@ -517,7 +531,7 @@ def _lat_duration(fp, s0, v0, a_eff, l0, vlat0, lt, delay):
         bv = c4 * abs(vlat0)
         T = max(T, (bv + math.sqrt(bv * bv + 24.0 * A * abs(d))) / (2 * A))
     t_stop = INF
-    if a_eff < 0.0:
+    if a_eff < 0.0 and vf <= 0.0:
         t_stop = v0 / -a_eff
     tmax = fp[P_HORIZON] * dt
     result = -1.0
@@ -529,7 +543,7 @@ def _lat_duration(fp, s0, v0, a_eff, l0, vlat0, lt, delay):
             t = n * dt
             if n == n1:
                 t = delay + T
-            _, v = lon_const(s0, v0, a_eff, vcap, t)
+            _, v = lon_floor(s0, v0, a_eff, vcap, vf, t)
             _, vy = lat_hermite(l0, vlat0, lt, delay, T, t)
             if abs(vy) > tanp * v + 1e-9:
                 ok = False
@@ -542,7 +556,7 @@ def _lat_duration(fp, s0, v0, a_eff, l0, vlat0, lt, delay):
 
 
 @njit(cache=True)
-def _delay_needed(fp, OS, OL, OK, olen, owid, s0, v0, a_eff, l0, lt, T, band_half, tan_psi):
+def _delay_needed(fp, OS, OL, OK, olen, owid, s0, v0, a_eff, vf, l0, lt, T, band_half, tan_psi):
     """Earliest start of a lateral move to ``lt`` that keeps clear, in the Frenet frame, of the
     observed vehicles in the target lane (the rollout's exact collision check follows);
     ``tan_psi`` bounds the heading deviation during the move."""
@@ -555,13 +569,16 @@ def _delay_needed(fp, OS, OL, OK, olen, owid, s0, v0, a_eff, l0, lt, T, band_hal
     sign = 1.0 if lt > l0 else -1.0
     need = 0.0
     nq = olen.shape[0]
-    for n in range(int(fp[P_HORIZON]) + 1):
+    H = int(fp[P_HORIZON])
+    for n in range(H + 1):
         t = n * dt
-        se, _ = lon_const(s0, v0, a_eff, fp[P_V_CAP], t)
+        se, ve = lon_floor(s0, v0, a_eff, fp[P_V_CAP], vf, t)
         for q in range(nq):
             if not OK[n, q] or abs(OL[n, q] - lt) > band_half:
                 continue
-            if abs(se - OS[n, q]) >= h_lon + 0.5 * olen[q] + fp[P_LON_MARGIN]:
+            # the exact check sweeps each box over a step: the one behind gains a step's travel
+            vb = ve if se < OS[n, q] else (abs(OS[n + 1, q] - OS[n, q]) / dt if n < H and OK[n + 1, q] else 0.0)
+            if abs(se - OS[n, q]) >= h_lon + 0.5 * olen[q] + fp[P_LON_MARGIN] + vb * dt + 0.1:
                 continue
             if sign < 0:
                 req = OL[n, q] + 0.5 * owid[q] + fp[P_LAT_MARGIN] + h_lat
@@ -569,9 +586,11 @@ def _delay_needed(fp, OS, OL, OK, olen, owid, s0, v0, a_eff, l0, lt, T, band_hal
             else:
                 req = OL[n, q] - 0.5 * owid[q] - fp[P_LAT_MARGIN] - h_lat
                 frac = (req - l0) / (lt - l0)
-            if frac >= 1.0 or frac < 0.0:
+            if frac >= 1.0:
                 continue
-            need = max(need, t - T * _hermite_unit_inv(frac))
+            # frac < 0: the start offset itself is too close by the heading-inflated margins,
+            # so the move may only start once the vehicle is passed
+            need = max(need, t - T * _hermite_unit_inv(max(frac, 0.0)))
     return need
 
 
@@ -587,12 +606,13 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
     """Roll out the manoeuvre family from the ego state into the workspace W.
 
     W.S/L/VLON/VLAT[m, n] hold the states at n*dt; W.mi[m] = (status, n_steps, omega_step,
-    accel index, lateral flag, omega slot); W.mf[m] = (a_eff, l_target, delay, T_lat).
+    accel index, lateral flag, omega slot); W.mf[m] = (a_eff, l_target, delay, T_lat, v_floor).
     Returns the number of rollouts.
     """
     fp = C.fp
     g = C.grid
     acc = C.acc
+    acc_floor = C.acc_floor
     rpx = C.rpx
     rpy = C.rpy
     rps = C.rps
@@ -705,10 +725,13 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
             MI[r, 3] = ia
             MI[r, 4] = 1 if lateral else 0
             MI[r, 5] = -1
+            # a floor (merge braking) only applies while moving sideways
+            vf = acc_floor[ia] if lateral else 0.0
             MF[r, 0] = a_eff
             MF[r, 1] = lt
             MF[r, 2] = 0.0
             MF[r, 3] = 0.0
+            MF[r, 4] = vf
             if ic < 0:
                 MI[r, 0] = ST_OFF_ROAD
                 continue
@@ -721,14 +744,14 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
             v_lat_start = vlat0 if abs(vlat0) > eps else 0.0
             if lateral:
                 for _ in range(6):
-                    T = _lat_duration(fp, s0, vlon0, a_eff, l0, v_lat_start, lt, delay)
+                    T = _lat_duration(fp, s0, vlon0, a_eff, vf, l0, v_lat_start, lt, delay)
                     if T < 0.0 or abs(vlat0) > eps:
                         break
                     # heading bound of this move: peak lateral speed 1.5|d|/T over the slowest speed
-                    _, va = lon_const(s0, vlon0, a_eff, vcap, delay)
-                    _, vb = lon_const(s0, vlon0, a_eff, vcap, delay + T)
+                    _, va = lon_floor(s0, vlon0, a_eff, vcap, vf, delay)
+                    _, vb = lon_floor(s0, vlon0, a_eff, vcap, vf, delay + T)
                     tpk = min(fp[P_TAN_PSI], 1.5 * abs(lt - l0) / T / max(min(va, vb), 1e-3))
-                    dn = _delay_needed(fp, OS, OL, OK, olen, owid, s0, vlon0, a_eff, l0, lt, T, half_t[it], tpk)
+                    dn = _delay_needed(fp, OS, OL, OK, olen, owid, s0, vlon0, a_eff, vf, l0, lt, T, half_t[it], tpk)
                     dn = math.ceil(dn / dt - 1e-9) * dt
                     if dn <= delay + 1e-9:
                         break
@@ -744,7 +767,7 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
             slot = -1
             for n in range(H + 1):
                 t = n * dt
-                s, v = lon_const(s0, vlon0, a_eff, vcap, t)
+                s, v = lon_floor(s0, vlon0, a_eff, vcap, vf, t)
                 if lateral:
                     l, vl = lat_hermite(l0, v_lat_start, lt, delay, T, t)
                 else:
@@ -1000,11 +1023,44 @@ def follow_reach(u, tau, a, d, V, delay):
     return x1 + dmin_(u1, tau - delay, d)
 
 
+@njit(cache=True, inline="always")
+def shield_front(sx, sv, scap, t, plen):
+    """Lowest front [m] at t of a pursuer whose rear starts ahead of an observed vehicle's
+    front (sx at t = 0, speed sv) in the same lane: the vehicle keeps its constant-speed
+    prediction (what the game assumes of observed vehicles, as the ego's collision checks do)
+    and cannot drive through it, and once the vehicle is at the lane's end (scap) the pursuer
+    is past it for good (it never reverses). -inf without a shield (sx = -inf)."""
+    if sx == -INF:
+        return -INF
+    return min(sx + sv * t, scap) + plen
+
+
+@njit(cache=True, inline="always")
+def shield_of(o, lps, lvoff, k0, p_lo):
+    """(sx, sv, scap) of the foremost observed vehicle on lane k0 whose centre is behind p_lo
+    at the observation's time: every pursuer with rear >= p_lo is ahead of its front (one
+    overlapping its body cannot exist). sx = -inf when there is none."""
+    sx = -INF
+    sv = 0.0
+    for q in range(o.lane.shape[0]):
+        if o.lane[q] != k0:
+            continue
+        c = o.s[q] + o.v[q] * o.dt
+        if c > p_lo + 1e-9:
+            continue
+        f = c + 0.5 * o.length[q]
+        if f > sx:
+            sx = f
+            sv = o.v[q]
+    return sx, sv, lps[lvoff[k0 + 1] - 1]
+
+
 @njit(cache=True)
 def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_slot,
-                    mi, WIN, OLO, OHI, OPR, OCE, EP, r, pth, p_lo, p_hi, v_lo, v_hi, plen):
+                    mi, WIN, OLO, OHI, OPR, OCE, EP, r, pth, p_lo, p_hi, v_lo, v_hi, plen, sx, sv, scap):
     """Can some pursuer with rear in [p_lo, p_hi] on the path's first lane, speed in
     [v_lo, v_hi], body length plen, driving along path ``pth``, touch rollout r?
+    (sx, sv, scap): the shield of an observed vehicle behind the box (``shield_front``).
 
     Interval arithmetic per step: the fronts lie in [x_lo, X_up]; a lane interval [A, B - plen]
     of the ego is touched when the two overlap. On an own-direction lane where the ego is
@@ -1026,6 +1082,12 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
     if nlast < 0:
         return False
     V = max(path_vcap[pth], v_hi)
+    # with a shield the pursuer's front is held ahead of the vehicle's: bounds that state is
+    # pushed along at the vehicle's speed (an over-approximation that keeps the test monotone
+    # in the box, also for states the vehicle would otherwise overlap)
+    shielded = sx > -INF
+    if shielded:
+        V = max(V, sv)
     x0lo = p_lo + plen
     x0hi = p_hi + plen
     for q in range(npl):
@@ -1033,10 +1095,12 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
     for n in range(nfirst, min(nlast, nf - 1) + 1):
         t0 = n * dt
         t1 = t0 + dt
-        xlo0 = x0lo + dmin_(v_lo, t0, d)
-        xhi0 = x0hi + dmax_(v_hi, t0, a, V)
-        xhi1 = x0hi + dmax_(v_hi, t1, a, V)
+        xlo0 = max(x0lo + dmin_(v_lo, t0, d), shield_front(sx, sv, scap, t0, plen))
+        xhi0 = max(x0hi + dmax_(v_hi, t0, a, V), shield_front(sx, sv, scap, t0, plen))
+        xhi1 = max(x0hi + dmax_(v_hi, t1, a, V), shield_front(sx, sv, scap, t1, plen))
         uhi0 = min(V, v_hi + a * t0)
+        if shielded:
+            uhi0 = max(uhi0, sv)
         Xup0 = xhi0
         for q in range(npl):
             if EP[0, q] > 0.0:
@@ -1058,6 +1122,10 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
                         EP[5, q] = min(V, math.sqrt(v_hi * v_hi + 2 * a * max(0.0, off - x0lo)))
                         # entrants cannot enter before the box's foremost state gets there
                         EP[6, q] = max(t0, time_to_cover(off - x0hi, v_hi, a, V))
+                        if shielded:
+                            EP[5, q] = max(EP[5, q], sv)
+                            if sv > 0.0:
+                                EP[6, q] = min(EP[6, q], max(t0, (off - plen - sx) / sv))
             else:
                 EP[0, q] = 0.0
         Xup1 = xhi1
@@ -1085,9 +1153,11 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
         return False
     # the final, stopped pose is held for ever: a pursuer not yet past it can still drive in
     tf = nf * dt
-    xlo_f = x0lo + dmin_(v_lo, tf, d)
-    Xupf = x0hi + dmax_(v_hi, tf, a, V)
+    xlo_f = max(x0lo + dmin_(v_lo, tf, d), shield_front(sx, sv, scap, tf, plen))
+    Xupf = max(x0hi + dmax_(v_hi, tf, a, V), shield_front(sx, sv, scap, tf, plen))
     uf = min(V, v_hi + a * tf)
+    if shielded:
+        uf = max(uf, sv)
     # a pursuer held behind the ego by the follower rule never gets past the ego's body, even
     # given for ever: that bounds its reach into the lanes beyond (e.g. a junction's lanes
     # that the stopped ego's footprint brushes)
@@ -1117,6 +1187,8 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
                 F = Xupf + follow_reach(uf, INF, a, d, V, delay)
                 if xlo_f < off:
                     u2 = min(V, math.sqrt(v_hi * v_hi + 2 * a * max(0.0, off - x0lo)))
+                    if shielded:
+                        u2 = max(u2, sv)
                     F = max(F, off + follow_reach(u2, INF, a, d, V, delay))
                 if F >= A:
                     return True
@@ -1128,11 +1200,11 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
 
 @njit(cache=True)
 def box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
-               mi, WIN, OLO, OHI, OPR, OCE, EP, r, k0, p_lo, p_hi, v_lo, v_hi, plen):
+               mi, WIN, OLO, OHI, OPR, OCE, EP, r, k0, p_lo, p_hi, v_lo, v_hi, plen, sx, sv, scap):
     """Some pursuer of the box on lane k0 can touch rollout r along some path."""
     for pth in range(lane_path0[k0], lane_path0[k0 + 1]):
         if box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_slot,
-                           mi, WIN, OLO, OHI, OPR, OCE, EP, r, pth, p_lo, p_hi, v_lo, v_hi, plen):
+                           mi, WIN, OLO, OHI, OPR, OCE, EP, r, pth, p_lo, p_hi, v_lo, v_hi, plen, sx, sv, scap):
             return True
     return False
 
@@ -1154,7 +1226,7 @@ def mark_needed_lanes(C, W, lanes):
 @njit(cache=True)
 def shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                    mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good,
-                   n_roll, k0, p_lo, p_hi, v_lo, v_hi, plen, budget):
+                   n_roll, k0, p_lo, p_hi, v_lo, v_hi, plen, budget, sx, sv, scap):
     """Is every pursuer state of the box escaped by some feasible rollout? Boxes no single
     rollout escapes are bisected (position or speed) down to a depth and size limit.
     Returns (covered, remaining box budget)."""
@@ -1182,14 +1254,14 @@ def shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_
         last = last_good[0]
         if last >= 0 and last < n_roll and mi[last, 0] == ST_FEASIBLE:
             if not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
-                              mi, WIN, OLO, OHI, OPR, OCE, EP, last, k0, b0, b1, c0, c1, plen):
+                              mi, WIN, OLO, OHI, OPR, OCE, EP, last, k0, b0, b1, c0, c1, plen, sx, sv, scap):
                 covered = True
         if not covered:
             for r in range(n_roll):
                 if r == last or mi[r, 0] != ST_FEASIBLE:
                     continue
                 if not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
-                                  mi, WIN, OLO, OHI, OPR, OCE, EP, r, k0, b0, b1, c0, c1, plen):
+                                  mi, WIN, OLO, OHI, OPR, OCE, EP, r, k0, b0, b1, c0, c1, plen, sx, sv, scap):
                     covered = True
                     last_good[0] = r
                     break
@@ -1288,10 +1360,11 @@ def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, v
     for i in range(sh_lane.shape[0]):
         nb = shadow_boxes(fp, lane_vmax, sh_lane[i], sh_lo[i], sh_hi[i], sh_vhi[i], sh_open[i], boxes)
         for b in range(nb):
+            sx, sv, scap = shield_of(o, C.lps, C.lvoff, sh_lane[i], boxes[b, 0])
             ok, budget = shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                                         mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good, n_roll,
                                         sh_lane[i], boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3],
-                                        fp[P_L_MIN], budget)
+                                        fp[P_L_MIN], budget, sx, sv, scap)
             if not ok:
                 return False
     return True
@@ -1336,29 +1409,32 @@ def closed_loop_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon,
         if mi[r, 0] != ST_FEASIBLE:
             continue
         if pk < 0 or not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
-                                    mi, WIN, OLO, OHI, OPR, OCE, EP, r, pk, p_rear, p_rear, p_v, p_v, p_len):
+                                    mi, WIN, OLO, OHI, OPR, OCE, EP, r, pk, p_rear, p_rear, p_v, p_v, p_len,
+                                    -INF, 0.0, INF):
             escapes[r] = 1
         for i in range(n_sh):
             nb = shadow_boxes(fp, lane_vmax, sh_lane[i], sh_lo[i], sh_hi[i], sh_vhi[i], sh_open[i], boxes)
             for b in range(nb):
+                sx, sv, scap = shield_of(o, C.lps, C.lvoff, sh_lane[i], boxes[b, 0])
                 if not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                                   mi, WIN, OLO, OHI, OPR, OCE, EP, r, sh_lane[i], boxes[b, 0], boxes[b, 1],
-                                  boxes[b, 2], boxes[b, 3], fp[P_L_MIN]):
+                                  boxes[b, 2], boxes[b, 3], fp[P_L_MIN], sx, sv, scap):
                     covers[r] += 1
     return n_roll
 
 
 @njit(cache=True)
-def point_danger_kernel(C, W, n_roll, k, rear, speed, plen, out):
+def point_danger_kernel(C, o, W, n_roll, k, rear, speed, plen, out):
     """Per rollout r and point pursuer state i: out[r, i] = rollout r can be caught."""
     fp = C.fp
     mi = W.mi
     for r in range(n_roll):
         for i in range(rear.shape[0]):
+            sx, sv, scap = shield_of(o, C.lps, C.lvoff, k, rear[i])
             if mi[r, 0] != ST_FEASIBLE:
                 out[r, i] = 1
             else:
                 out[r, i] = 1 if box_danger(fp[P_DT], fp[P_A_ODD], fp[P_D_ODD], fp[P_FOLLOW_DELAY], C.path_lane, C.path_off,
                                             C.path_n, C.path_vcap, C.lane_path0, C.lane_slot, mi, W.WIN,
                                             W.OCC_LO, W.OCC_HI, W.OCC_PRES, W.OCC_CERT, W.EP, r, k,
-                                            rear[i], rear[i], speed[i], speed[i], plen) else 0
+                                            rear[i], rear[i], speed[i], speed[i], plen, sx, sv, scap) else 0

@@ -123,8 +123,9 @@ class GameContext:
         fp[K.P_MAX_BOXES], fp[K.P_MAX_DEPTH], fp[K.P_OPEN_REAR_T] = danger.max_boxes, danger.max_depth, t_total
         fp[K.P_FOLLOW_DELAY] = danger.follower_delay
         acc = np.array([m.accel(limits) for m in LONGITUDINALS])
+        acc_floor = np.array([m.floor(mp) for m in LONGITUDINALS])
         kc = K.KernelArrays(
-            fp=fp, grid=grid.as_vector(), acc=acc,
+            fp=fp, grid=grid.as_vector(), acc=acc, acc_floor=acc_floor,
             rpx=np.ascontiguousarray(route.path.xy[:, 0]), rpy=np.ascontiguousarray(route.path.xy[:, 1]),
             rps=np.ascontiguousarray(route.path.s),
             n_band=cross.n_band, band_c=cross.centre, band_h=cross.half, band_own=cross.own.astype(np.int64),
@@ -140,7 +141,7 @@ class GameContext:
         pmax = kc.path_lane.shape[1]
         work = K.WorkArrays(
             S=np.zeros((n_m, n_t)), L=np.zeros((n_m, n_t)), VLON=np.zeros((n_m, n_t)), VLAT=np.zeros((n_m, n_t)),
-            mi=np.zeros((n_m, 6), dtype=np.int64), mf=np.zeros((n_m, 4)),
+            mi=np.zeros((n_m, 6), dtype=np.int64), mf=np.zeros((n_m, 5)),
             OCC_LO=np.zeros((n_m, nk, n_t)), OCC_HI=np.zeros((n_m, nk, n_t)),
             OCC_PRES=np.zeros((n_m, nk, n_t), dtype=np.uint8), OCC_CERT=np.zeros((n_m, nk, n_t)),
             WIN=np.zeros((n_m, nk, 2), dtype=np.int64), need=np.zeros(nk, dtype=np.uint8),
@@ -178,16 +179,21 @@ class GameContext:
 
     def observed_route_s(self, observed: Observed, t: float) -> list[tuple[float, bool]]:
         """Route arc length of each observed vehicle predicted to time t (ok False off-route)."""
+        return [(s, ok) for s, _, ok in self.observed_route_sl(observed, t)]
+
+    def observed_route_sl(self, observed: Observed, t: float) -> list[tuple[float, float, bool]]:
+        """Route Frenet (s, l) of each observed vehicle's centre predicted to time t (ok False
+        off-route)."""
         kc = self.arrays
         out = []
         for q in range(len(observed)):
             k = int(observed.lane[q])
             if k < 0:
-                out.append((0.0, False))
+                out.append((0.0, 0.0, False))
                 continue
             sig = observed.lane_s[q] + observed.speed[q] * (t - observed.t)
-            s, _, ok = K._route_coords(k, sig, kc.mp_s, kc.mp_l, kc.mp_ok, kc.mp_off)
-            out.append((float(s), bool(ok)))
+            s, l, ok = K._route_coords(k, sig, kc.mp_s, kc.mp_l, kc.mp_ok, kc.mp_off)
+            out.append((float(s), float(l), bool(ok)))
         return out
 
     def paths_of(self, lane: int) -> list[list[tuple[int, float]]]:

@@ -21,6 +21,17 @@ the rule is applied at ticks) before braking. The rule ends when the ego leaves 
 trigger is the pursuer's front being in the lane (as SUMO reports lanes). A longer vehicle is
 the union of l_min-long ones moving together, so boxes use l_min.
 
+Shield. A pursuer state whose rear is ahead of an observed vehicle in the same lane stays
+ahead of that vehicle's front, which follows its constant-speed prediction (the game's model of
+observed vehicles, which the ego's collision checks already rely on), until the vehicle reaches
+the lane's end, by which time the pursuer has left the lane. This bounds the front from below
+beside full braking: a hidden car just ahead of an occluding truck cannot be standing where the
+truck will be, nor emerge behind it. States the vehicle would run into are treated as pushed
+along at its speed (the upper bounds of position and speed include the vehicle's), which
+over-approximates the states it leaves possible and keeps the test monotone in the box. The
+kernels take the vehicle from the observed ones (``shield_of``). Where the prediction fails (the truck brakes for a slower car it hides) the
+ego sees it at the next tick and re-verifies its plan against the new prediction.
+
 After the rollout the ego stands still in Ω for ever: any pursuer not yet past its final
 occupancy can still drive into it and counts, except a follower braking behind it.
 
@@ -88,6 +99,23 @@ class Pursuer:
         return self.lane_s - self.length / 2
 
 
+@dataclass(frozen=True)
+class Shield:
+    """An observed vehicle behind a box of pursuer states in the same lane (the kernels find
+    it with ``shield_of``): no pursuer of the box can be overlapped by it, so their rears stay
+    ahead of its predicted front until the vehicle reaches the lane's end.
+
+    Attributes:
+        front: the vehicle's front at the rollout's start, lane arc length [m].
+        speed: its speed [m/s].
+        lane_end: the lane's length [m].
+    """
+
+    front: float
+    speed: float
+    lane_end: float
+
+
 @dataclass(frozen=True, eq=False)
 class RolloutOccupancy:
     """Occupancy of the lanes of interest by each rollout, per step (last index: final pose).
@@ -138,7 +166,8 @@ def rollout_danger(ego: EgoState, observed, ctx, lane: int, rear, speed, length:
     _needed(ctx, [lane])
     K.rollout_occupancy_kernel(ctx.kernel, ctx.work, len(r))
     out = np.zeros((len(r), len(rear)), dtype=np.uint8)
-    K.point_danger_kernel(ctx.kernel, ctx.work, len(r), int(lane), rear, speed, float(length), out)
+    K.point_danger_kernel(ctx.kernel, ctx.kernel_observed(observed, ego.t), ctx.work, len(r), int(lane), rear,
+                          speed, float(length), out)
     out = out.astype(bool)
     # a duplicate is the same trajectory as the first 'brake now' rollout
     first = [m for m in range(len(r)) if r.status[m] == RolloutStatus.FEASIBLE and r.omega_step[m] == 0]
@@ -192,14 +221,27 @@ def _follow(u, tau, a, d, V, delay):
 
 
 def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: float, p_hi: float,
-                         v_lo: float, v_hi: float, length: float) -> bool:
+                         v_lo: float, v_hi: float, length: float, shield: Shield | None = None) -> bool:
     """Plain-Python version of the kernel's box test for rollout r (same model, written as
     'enumerate paths, then walk the steps with a per-lane follower record')."""
     dt, a, d = ctx.manoeuvres.dt, ctx.odd.a_max, ctx.odd.d_max
     delay = ctx.danger.follower_delay
     nf = int(occ.n_steps[r]) - 1
+
+    def pushed(t):
+        return -math.inf if shield is None else min(shield.front + shield.speed * t, shield.lane_end) + length
+
+    def lowest_front(t):
+        return max(p_lo + length + _dmin(v_lo, t, d), pushed(t))
+
+    def highest_front(t, V):
+        return max(p_hi + length + _dmax(v_hi, t, a, V), pushed(t))
+
+    def speed_bound(u):
+        return u if shield is None else max(u, shield.speed)
+
     for path in ctx.paths_of(lane):
-        V = max(max(ctx.lane_vmax[j] for j, _ in path), v_hi)
+        V = max(max(ctx.lane_vmax[j] for j, _ in path), v_hi, 0.0 if shield is None else shield.speed)
         f_lo, f_hi = p_lo + length, p_hi + length
         follow: dict[int, tuple] = {}            # q -> (t_e, X_e, U_e, entrants, U_entry)
 
@@ -212,18 +254,20 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
 
         for n in range(nf):
             t0, t1 = n * dt, (n + 1) * dt
-            lo_front = f_lo + _dmin(v_lo, t0, d)
-            up0 = bound_now(n, follow, f_hi + _dmax(v_hi, t0, a, V))
+            lo_front = lowest_front(t0)
+            up0 = bound_now(n, follow, highest_front(t0, V))
             for q, (j, off) in enumerate(path):
                 if ctx.lane_slot[j] < 0:
                     continue
                 if not occ.present[r, j, n]:
                     follow.pop(q, None)
                 elif q not in follow and occ.lo[r, j, n] <= occ.hi[r, j, n] and up0 < occ.lo[r, j, n] + off:
-                    u_ent = min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo)))
+                    u_ent = speed_bound(min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo))))
                     t_arr = max(t0, _time_to_cover(off - f_hi, v_hi, a, V))
-                    follow[q] = (t0, up0, min(V, v_hi + a * t0), lo_front < off, u_ent, t_arr)
-            up1 = bound_now(n + 1, follow, f_hi + _dmax(v_hi, t1, a, V))
+                    if shield is not None and shield.speed > 0:
+                        t_arr = min(t_arr, max(t0, (off - length - shield.front) / shield.speed))
+                    follow[q] = (t0, up0, speed_bound(min(V, v_hi + a * t0)), lo_front < off, u_ent, t_arr)
+            up1 = bound_now(n + 1, follow, highest_front(t1, V))
             for q, (j, off) in enumerate(path):
                 lo_, hi_ = occ.lo[r, j, n], occ.hi[r, j, n]
                 if lo_ > hi_:
@@ -238,7 +282,7 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
                 elif lo_front <= hi_ + off + length and up1 >= lo_ + off:
                     return True
         tf = nf * dt
-        upf = bound_now(nf, follow, f_hi + _dmax(v_hi, tf, a, V))
+        upf = bound_now(nf, follow, highest_front(tf, V))
         for q, (j, off) in enumerate(path):
             lo_, hi_ = occ.lo[r, j, nf], occ.hi[r, j, nf]
             if lo_ > hi_:
@@ -253,25 +297,29 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
                         return True
                     continue
                 if upf < lo_ + off:
-                    reach = upf + _follow(min(V, v_hi + a * tf), math.inf, a, d, V, delay)
-                    if f_lo + _dmin(v_lo, tf, d) < off:
-                        u2 = min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo)))
+                    reach = upf + _follow(speed_bound(min(V, v_hi + a * tf)), math.inf, a, d, V, delay)
+                    if lowest_front(tf) < off:
+                        u2 = speed_bound(min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo))))
                         reach = max(reach, off + _follow(u2, math.inf, a, d, V, delay))
                     if reach >= lo_ + off:
                         return True
                     continue
-            if f_lo + _dmin(v_lo, tf, d) <= hi_ + off + length:
+            # a follower held behind the stopped ego never gets past its body
+            cap = bound_now(nf, follow, math.inf)
+            if lowest_front(tf) <= hi_ + off + length and cap >= lo_ + off:
                 return True
     return False
 
 
 def box_danger(ctx, r: int, lane: int, p_lo: float, p_hi: float, v_lo: float, v_hi: float,
-               length: float) -> bool:
+               length: float, shield: Shield | None = None) -> bool:
     """The kernel's box test for rollout r of the family last computed by ``rollout_occupancy``
     (the workspace of ``ctx`` holds it): can some pursuer of the box catch the rollout?"""
     a, w = ctx.arrays, ctx.work_arrays
+    sx, sv, scap = (-math.inf, 0.0, math.inf) if shield is None else (shield.front, shield.speed, shield.lane_end)
     return bool(K.box_danger(float(a.fp[K.P_DT]), float(a.fp[K.P_A_ODD]), float(a.fp[K.P_D_ODD]),
                              float(a.fp[K.P_FOLLOW_DELAY]),
                              a.path_lane, a.path_off, a.path_n, a.path_vcap, a.lane_path0, a.lane_slot,
                              w.mi, w.WIN, w.OCC_LO, w.OCC_HI, w.OCC_PRES, w.OCC_CERT, w.EP, int(r), int(lane),
-                             float(p_lo), float(p_hi), float(v_lo), float(v_hi), float(length)))
+                             float(p_lo), float(p_hi), float(v_lo), float(v_hi), float(length),
+                             float(sx), float(sv), float(scap)))

@@ -1,7 +1,9 @@
 """The ego's family of evasive manoeuvres and their rollouts to the invariant safe set Ω.
 
 A manoeuvre is a longitudinal profile (max, mild or gentle brake, hold, max accel, speed kept in
-[0, v_cap]) times a lateral target (the centre of the lane the ego is in, or of any lane of
+[0, v_cap]; or merge braking: full braking that stops at a merge speed while the ego moves
+sideways, because standing still it could not move sideways within the heading bound) times a
+lateral target (the centre of the lane the ego is in, or of any lane of
 its own direction). The lateral move is a cubic Hermite from the current (l, v_lat) to
 (target, 0) whose duration is the shortest one keeping |a_lat| <= a_lat and the heading
 deviation atan(v_lat / v_lon) within the tables' bound; during it the longitudinal
@@ -32,18 +34,26 @@ class Longitudinal(Enum):
     GENTLE_BRAKE = "gentle_brake"
     HOLD = "hold"
     MAX_ACCEL = "max_accel"
+    MERGE_BRAKE = "merge_brake"
 
     def accel(self, limits: EgoLimits) -> float:
         """Commanded acceleration [m/s^2]."""
         return {Longitudinal.MAX_BRAKE: limits.a_lon_min, Longitudinal.MILD_BRAKE: limits.a_lon_min / 2,
                 Longitudinal.GENTLE_BRAKE: limits.a_lon_min / 4,
-                Longitudinal.HOLD: 0.0, Longitudinal.MAX_ACCEL: limits.a_lon_max}[self]
+                Longitudinal.HOLD: 0.0, Longitudinal.MAX_ACCEL: limits.a_lon_max,
+                Longitudinal.MERGE_BRAKE: limits.a_lon_min}[self]
+
+    def floor(self, params: "ManoeuvreParams") -> float:
+        """Speed at which braking stops during a lateral move [m/s] (0: none)."""
+        return params.v_merge if self is Longitudinal.MERGE_BRAKE else 0.0
 
 
 # the gentle brake matters when a lateral move is long (pulling back in from the oncoming
-# lane): a harder brake stops the ego before the move can end within the heading bound
+# lane): a harder brake stops the ego before the move can end within the heading bound; merge
+# braking drops back behind a vehicle the ego is alongside (an aborted overtake) as fast as
+# possible and still completes the move
 LONGITUDINALS = (Longitudinal.MAX_BRAKE, Longitudinal.MILD_BRAKE, Longitudinal.GENTLE_BRAKE, Longitudinal.HOLD,
-                 Longitudinal.MAX_ACCEL)
+                 Longitudinal.MAX_ACCEL, Longitudinal.MERGE_BRAKE)
 
 
 class RolloutStatus(IntEnum):
@@ -74,6 +84,7 @@ class ManoeuvreParams:
         lon_margin: longitudinal clearance used to time a merge [m].
         road_tol: tolerance of the road-edge test [m].
         omega_margin: clearance of Ω footprints to lane edges and junctions [m].
+        v_merge: speed that merge braking holds until its lateral move ends [m/s].
     """
 
     dt: float = 0.1
@@ -88,6 +99,7 @@ class ManoeuvreParams:
     lon_margin: float = 0.5
     road_tol: float = 0.05
     omega_margin: float = 0.1
+    v_merge: float = 5.0
 
     @property
     def horizon_steps(self) -> int:
@@ -109,6 +121,7 @@ class Manoeuvre:
         t_omega: time at which Ω is reached [s] (NaN if never).
         a_tail: braking of the Ω policy after t_omega [m/s^2].
         v_cap: speed cap [m/s].
+        v_floor: braking before t_omega stops at this speed [m/s] (0: none).
     """
 
     longitudinal: Longitudinal
@@ -120,15 +133,16 @@ class Manoeuvre:
     t_omega: float
     a_tail: float
     v_cap: float
+    v_floor: float = 0.0
 
     def states(self, ego: EgoState, t) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(s, l, v_lon, v_lat) at times ``t`` [s] after ``ego`` (closed form, numpy)."""
         t = np.asarray(t, dtype=float)
         tom = self.t_omega if np.isfinite(self.t_omega) else np.inf
         pre = np.minimum(t, tom)
-        s, v = _lon(ego.s, ego.v_lon, self.a_lon, self.v_cap, pre)
+        s, v = _lon(ego.s, ego.v_lon, self.a_lon, self.v_cap, pre, self.v_floor)
         if np.isfinite(tom):
-            s_om, v_om = _lon(ego.s, ego.v_lon, self.a_lon, self.v_cap, np.asarray(tom))
+            s_om, v_om = _lon(ego.s, ego.v_lon, self.a_lon, self.v_cap, np.asarray(tom), self.v_floor)
             s2, v2 = _lon(float(s_om), float(v_om), self.a_tail, self.v_cap, np.maximum(t - tom, 0.0))
             s = np.where(t > tom, s2, s)
             v = np.where(t > tom, v2, v)
@@ -141,8 +155,15 @@ class Manoeuvre:
         return s, l, v, vl
 
 
-def _lon(s0: float, v0: float, a: float, vcap: float, t: np.ndarray):
-    """Constant acceleration with the speed kept in [0, vcap] (numpy reference)."""
+def _lon(s0: float, v0: float, a: float, vcap: float, t: np.ndarray, v_floor: float = 0.0):
+    """Constant acceleration with the speed kept in [0, vcap], braking stopping at v_floor
+    (numpy reference)."""
+    if a < 0 and v_floor > 0:
+        if v0 <= v_floor:
+            return s0 + v0 * t, np.full(np.shape(t), v0)
+        t1 = (v0 - v_floor) / -a
+        return (np.where(t <= t1, s0 + v0 * t + 0.5 * a * t ** 2, s0 + v0 * t1 + 0.5 * a * t1 ** 2 + v_floor * (t - t1)),
+                np.where(t <= t1, v0 + a * t, v_floor))
     if a > 0 and v0 < vcap:
         t1 = (vcap - v0) / a
         s = np.where(t <= t1, s0 + v0 * t + 0.5 * a * t ** 2, s0 + v0 * t1 + 0.5 * a * t1 ** 2 + vcap * (t - t1))
@@ -218,7 +239,7 @@ def rollouts_from_work(ego: EgoState, work, n: int, limits: EgoLimits, v_cap: fl
     v0 = ego.v_lat if abs(ego.v_lat) > v_lat_eps else 0.0
     mans = [Manoeuvre(longitudinal=LONGITUDINALS[a_idx], a_lon=f[0], l_target=f[1], lat_delay=f[2],
                       lat_duration=f[3] if lat == 1 else 0.0, v_lat_start=v0,
-                      t_omega=om * dt if om >= 0 else np.nan, a_tail=limits.a_lon_min, v_cap=v_cap)
+                      t_omega=om * dt if om >= 0 else np.nan, a_tail=limits.a_lon_min, v_cap=v_cap, v_floor=f[4])
             for (om, a_idx, lat), f in zip(mi[:, [2, 3, 4]].tolist(), mf)]
     return Rollouts(ego=ego, manoeuvres=tuple(mans), status=mi[:, 0].copy(), s=arr[0], l=arr[1],
                     v_lon=arr[2], v_lat=arr[3], n_steps=mi[:, 1].copy(), omega_step=mi[:, 2].copy(), dt=dt)

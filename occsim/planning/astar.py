@@ -1,9 +1,12 @@
 """A* over the lattice, maximising progress at the end of the horizon.
 
 Cost of an edge = the progress it forgoes relative to driving at the speed cap
-(``v_cap * dt - ds``, never negative) plus small penalties supplied by the planner; the
-heuristic is the progress a node must still forgo even accelerating flat out, which never
-overestimates, so the first complete plan popped is optimal for the search's cost.
+(``v_cap * dt - ds``, never negative) plus small penalties supplied by the planner; a complete
+plan also pays the progress it would forgo over ``LatticeSpec.tail_s`` past the horizon
+accelerating flat out from its final speed (the horizon is shorter than the manoeuvres it
+must start, such as an overtake). The heuristic is the progress a node must still forgo even
+accelerating flat out to the horizon, which never overestimates, so the first complete plan
+popped is optimal for the search's cost.
 """
 
 from __future__ import annotations
@@ -70,7 +73,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
            a_max: float, accept: Callable[[Node, EgoState, tuple[float, float]], tuple[bool, object]],
            penalty: Callable[[EgoState, tuple[float, float]], float], root_payload: object = None,
            max_expansions: int = 4000, max_children: int = 100000,
-           seeds: list[list[tuple[float, float]]] | None = None) -> SearchResult:
+           seeds: list[list[tuple[float, float]]] | None = None,
+           tail_room: Callable[[EgoState], float] | None = None) -> SearchResult:
     """Find the plan of ``spec.horizon_steps`` edges with the least cost.
 
     ``accept(parent, child_state, action)`` decides whether a child is admissible (collision
@@ -82,15 +86,33 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
 
     The budget counts expansions and checked children, never wall time, so that a run is
     reproducible: the same seed gives the same plan on any machine.
+
+    ``tail_room(final_state)`` caps the progress a complete plan is credited with past the
+    horizon (e.g. the room behind an observed leader); never below what a node is charged, so
+    the heuristic stays admissible.
     """
     t0 = time.perf_counter()
     dt = spec.step_s
     n_steps = spec.horizon_steps
     cap_root = v_cap(root.s)
 
+    tail = spec.tail_s
+
     def h(k: int, st: EgoState) -> float:
+        # the tail is left out: still admissible (its cost is never negative), and a heuristic
+        # that weighs the speed over the tail too steers a small budget into fast nodes that
+        # the safety checks then reject
         remaining = (n_steps - k) * dt
         return cap_root * remaining - max_progress(st.v_lon, cap_root, a_max, remaining)
+
+    def edge_cost(k: int, cap: float, st: EgoState, child: EgoState, a) -> float:
+        g = max(cap * dt - (child.s - st.s), 0.0) + penalty(child, a)
+        if k == n_steps:
+            reach = max_progress(child.v_lon, cap_root, a_max, tail)
+            if tail_room is not None:
+                reach = min(reach, tail_room(child))
+            g += cap_root * tail - reach
+        return g
 
     start = Node(k=0, state=root, action=(0.0, 0.0), g=0.0, payload=root_payload)
     expanded = generated = 0
@@ -106,7 +128,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         ok, payload = accept(node, child, a)
         if not ok:
             return None
-        g = node.g + max(cap * dt - (child.s - st.s), 0.0) + penalty(child, a)
+        g = node.g + edge_cost(node.k + 1, cap, st, child, a)
         return Node(k=node.k + 1, state=child, action=a, g=g, parent=node, payload=payload)
 
     incumbent: Node | None = None
@@ -155,8 +177,12 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
             ok, payload = accept(node, child, a)
             if not ok:
                 continue
-            g = node.g + max(cap * dt - (child.s - st.s), 0.0) + penalty(child, a)
+            g = node.g + edge_cost(node.k + 1, cap, st, child, a)
             nxt = Node(k=node.k + 1, state=child, action=a, g=g, parent=node, payload=payload)
+            if nxt.k == n_steps and g < bound:
+                # a complete plan that passed every check: the new incumbent (branch and bound),
+                # kept even if the budget runs out before it is popped
+                incumbent, bound = nxt, g
             fn = g + h(node.k + 1, child)
             if fn < bound:
                 heapq.heappush(heap, (fn, counter, nxt))

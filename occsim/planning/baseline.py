@@ -15,7 +15,7 @@ from occsim.planning import _frs_kernels as K
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import PlannerKind
-from occsim.planning.clearance import TICK_S, EdgeChecker, lane_penalty
+from occsim.planning.clearance import EdgeChecker, TICK_S, lane_penalty, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import rollout_edge
 from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
@@ -145,7 +145,8 @@ class BaselinePlanner(ModeMachinePlanner):
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
                      max_children=self.max_children,
-                     seeds=planning_seeds(ctx, view, self._previous_actions(view)))
+                     seeds=planning_seeds(ctx, view, self._previous_actions(view)),
+                     tail_room=leader_room(ctx, view))
         self.last_info = res.info()
         # without a fail-safe ending a partial plan is not a baseline plan
         return Plan.from_search(res, dt) if res.complete else None

@@ -4,6 +4,7 @@ the road, and the small costs for straddling lanes or using the oncoming lane.""
 from __future__ import annotations
 
 import math
+from typing import Callable
 
 import numpy as np
 
@@ -78,3 +79,30 @@ def lane_penalty(ctx: PlanningContext, state: EgoState, action) -> float:
         cost += 0.3
     cost += 0.05 * abs(state.l)
     return cost
+
+
+def leader_room(ctx: PlanningContext, view: WorldView) -> Callable[[EgoState], float]:
+    """For a plan's final state: how far the ego can still get in ``LatticeSpec.tail_s`` before
+    it reaches an observed vehicle ahead that it overlaps laterally (at that vehicle's
+    predicted speed along the route) [m]; inf when none is ahead. A plan that closes up behind
+    a slow truck at speed is worth no more than one that follows it."""
+    o = view.obstacles
+    tail = ctx.lattice.tail_s
+    half_len, half_w = ctx.limits.length / 2, ctx.limits.width / 2
+    if len(o) == 0:
+        return lambda state: math.inf
+
+    def room(state: EgoState) -> float:
+        now = ctx.game.observed_route_sl(o, state.t)
+        later = ctx.game.observed_route_sl(o, state.t + 1.0)
+        best = math.inf
+        for q, ((s, l, ok), (s1, _, ok1)) in enumerate(zip(now, later)):
+            if not (ok and ok1) or abs(l - state.l) >= half_w + o.width[q] / 2:
+                continue
+            gap = s - o.length[q] / 2 - (state.s + half_len) - CLEARANCE_M
+            if gap < 0:
+                continue  # alongside or behind
+            best = min(best, max(gap + (s1 - s) * tail, 0.0))
+        return best
+
+    return room

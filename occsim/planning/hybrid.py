@@ -12,7 +12,7 @@ from occsim.game.hidden import HiddenSet
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import PlannerKind
-from occsim.planning.clearance import EdgeChecker, lane_penalty
+from occsim.planning.clearance import EdgeChecker, lane_penalty, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
 from occsim.planning.plan import Plan
@@ -77,6 +77,7 @@ class HybridPlanner(ModeMachinePlanner):
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      lambda st, a: lane_penalty(ctx, st, a), root_payload=_NodeSets(view.hidden),
                      max_expansions=self.max_expansions, max_children=self.max_children,
-                     seeds=planning_seeds(ctx, view, self._previous_actions(view)))
+                     seeds=planning_seeds(ctx, view, self._previous_actions(view)),
+                     tail_room=leader_room(ctx, view))
         self.last_info = res.info()
         return Plan.from_search(res, dt)

@@ -26,6 +26,10 @@ class LatticeSpec:
         resolution_s: longitudinal lattice resolution [m].
         resolution_l: lateral lattice resolution [m].
         resolution_v: speed resolution of the duplicate key [m/s].
+        tail_s: how long past the horizon a plan's final speed still counts [s]: a plan's
+            cost includes the progress it would forgo over ``tail_s`` accelerating flat out
+            from its final speed, so that of two plans with equal progress at the horizon the
+            one ending faster (e.g. out beside a truck rather than stuck behind it) wins.
     """
 
     step_s: float = 0.5
@@ -36,6 +40,7 @@ class LatticeSpec:
     resolution_s: float = 0.25
     resolution_l: float = 0.25
     resolution_v: float = 0.5
+    tail_s: float = 4.0
 
 
 def edge_actions(spec: LatticeSpec, limits: EgoLimits) -> np.ndarray:

@@ -10,7 +10,7 @@ from occsim.game.ego import EgoState
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Decision, Mode, Observation, Planner, PlannerKind, integrate
-from occsim.planning.clearance import EdgeChecker, lane_penalty
+from occsim.planning.clearance import EdgeChecker, lane_penalty, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.plan import Plan, follow
 from occsim.planning.world import WorldView
@@ -44,7 +44,8 @@ class NaivePlanner(Planner):
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
                      max_children=self.max_children,
-                     seeds=planning_seeds(ctx, view, self._previous_actions(view)))
+                     seeds=planning_seeds(ctx, view, self._previous_actions(view)),
+                     tail_room=leader_room(ctx, edges.view))
         self.last_info = res.info()
         return Plan.from_search(res, ctx.lattice.step_s)
 

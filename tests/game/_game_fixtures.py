@@ -138,7 +138,7 @@ def random_strategies(rng, n: int, t: np.ndarray, a_max: float, d_max: float) ->
 def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank, pid: np.ndarray,
                      front0: np.ndarray, v0: np.ndarray, length: np.ndarray, width: np.ndarray,
                      accel: np.ndarray, vcap: np.ndarray, dt: float, t_end: np.ndarray,
-                     follower: str = "as_needed") -> np.ndarray:
+                     follower: str = "as_needed", floor: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """Execute manoeuvres against pursuers and report collisions.
 
     Pair i: the ego from ego0[i] executing man[i] (a Manoeuvre, closed form) until t_end[i];
@@ -148,8 +148,10 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     the ego's centre lies within that lane's half width plus half its own width, and the ego's
     rearmost corner is ahead of the pursuer's front, the pursuer brakes at d_max whenever going
     on for a step would leave it unable to stop before the ego's own stopping point at d_max
-    ("as_needed", the most adversarial follower), or at once ("always"). Returns (N, S): the
-    footprints overlapped at some sample time.
+    ("as_needed", the most adversarial follower), or at once ("always"). ``floor`` = (f0, u):
+    an observed vehicle ahead of which pair i's pursuer starts, front f0[i] at speed u[i] on its
+    first lane; the pursuer is never overlapped by it (a state that would fall behind its front
+    is held at it, at its speed) unless it is braking as the ego's follower. Returns (N, S): the footprints overlapped at some sample time.
     """
     lim: EgoLimits = ctx.limits
     d = ctx.odd.d_max
@@ -205,4 +207,11 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
         v_new = np.where(brake, np.maximum(v - d * dt, 0.0), v_next)
         x = x + 0.5 * (v + v_new) * dt
         v = v_new
+        if floor is not None:
+            f = (floor[0] + floor[1] * t[k] + dt * floor[1])[:, None] + length[:, None]
+            # a follower braking behind the ego is not pushed: the vehicle behind it is then a
+            # follower of the ego too, which Ω assumes brakes
+            held = (x < f) & ~duty
+            x = np.where(held, f, x)
+            v = np.where(held, np.maximum(v, floor[1][:, None]), v)
     return hit

@@ -3,7 +3,7 @@
 import numpy as np
 
 from _game_fixtures import context
-from occsim.game.danger import box_danger, box_danger_reference, rollout_occupancy
+from occsim.game.danger import Shield, box_danger, box_danger_reference, rollout_occupancy
 from occsim.game.ego import EgoState
 from occsim.game.observed import Observed
 
@@ -45,10 +45,20 @@ def _random_box(rng, ctx, k, occ, m):
     return centre, centre + w, v0, v0 + dv
 
 
+def _random_shield(rng, ctx, k, box):
+    """Half the time an observed vehicle just behind the box (front up to 10 m behind its
+    rearmost state, any legal speed), as the kernels' shield_of would find it."""
+    if rng.random() < 0.5:
+        return None
+    return Shield(front=box[0] - float(rng.uniform(0, 10)), speed=float(rng.uniform(0, ctx.lane_vmax[k])),
+                  lane_end=float(ctx.graph.length[k]))
+
+
 def test_kernel_agrees_with_reference():
-    """Same verdict on >= 3000 random (ego state, rollout, lane, box) cases in all scenes."""
+    """Same verdict on >= 3000 random (ego state, rollout, lane, box, shield) cases in all
+    scenes, and the shield changes the verdict in some of them."""
     rng = np.random.default_rng(21)
-    n = n_danger = 0
+    n = n_danger = n_shielded = 0
     for scene in ("summit", "junction", "overtake"):
         for ctx, ego, obs in _states(rng, scene, 30):
             ro, occ = rollout_occupancy(ego, obs, ctx)
@@ -56,12 +66,16 @@ def test_kernel_agrees_with_reference():
                 for _ in range(25):
                     k = _random_lane(rng, ctx, occ, m)
                     box = _random_box(rng, ctx, k, occ, m)
-                    fast = box_danger(ctx, m, k, *box, L_MIN)
-                    ref = box_danger_reference(ctx, occ, m, k, *box, L_MIN)
-                    assert fast == ref, (scene, ego, m, k, box)
+                    shield = _random_shield(rng, ctx, k, box)
+                    fast = box_danger(ctx, m, k, *box, L_MIN, shield)
+                    ref = box_danger_reference(ctx, occ, m, k, *box, L_MIN, shield)
+                    assert fast == ref, (scene, ego, m, k, box, shield)
                     n += 1
                     n_danger += fast
+                    if shield is not None and not fast:
+                        n_shielded += box_danger(ctx, m, k, *box, L_MIN)
     assert n >= 3000 and n_danger >= 150 and n - n_danger >= 150, n_danger
+    assert n_shielded >= 20, n_shielded
 
 
 def test_box_is_dangerous_when_any_state_inside_is():
@@ -76,13 +90,14 @@ def test_box_is_dangerous_when_any_state_inside_is():
                 for _ in range(10):
                     k = _random_lane(rng, ctx, occ, m)
                     p0, p1, v0, v1 = _random_box(rng, ctx, k, occ, m)
-                    whole = box_danger(ctx, m, k, p0, p1, v0, v1, L_MIN)
+                    shield = _random_shield(rng, ctx, k, (p0, p1, v0, v1))
+                    whole = box_danger(ctx, m, k, p0, p1, v0, v1, L_MIN, shield)
                     pts = [(rng.uniform(p0, p1), rng.uniform(v0, v1)) for _ in range(12)] + [(p0, v0), (p1, v1)]
-                    if any(box_danger(ctx, m, k, p, p, v, v, L_MIN) for p, v in pts):
+                    if any(box_danger(ctx, m, k, p, p, v, v, L_MIN, shield) for p, v in pts):
                         assert whole
                     if not whole:
                         pm, vm = 0.5 * (p0 + p1), 0.5 * (v0 + v1)
                         for sub in ((p0, pm, v0, vm), (pm, p1, vm, v1), (p0, p1, v0, vm)):
-                            assert not box_danger(ctx, m, k, *sub, L_MIN)
+                            assert not box_danger(ctx, m, k, *sub, L_MIN, shield)
                     n_boxes += 1
     assert n_boxes > 500

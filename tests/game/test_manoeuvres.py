@@ -132,12 +132,13 @@ def test_merge_ahead_waits_until_clear_of_the_truck():
         return rects_overlap(corners(x, y, h, 4.5, 1.8), corners(300.0 + 12.0 * t, -1.75 + 0 * t, 0 * t, 12.0, 2.5)).any()
 
     assert not hits(man)
-    # turning in at once would cut into the truck; the wait is at most 0.5 s longer than the
-    # exact earliest clear start (the Frenet timing keeps 0.3 m / 0.5 m clearances)
+    # turning in at once would cut into the truck; the wait is at most 0.75 s longer than the
+    # exact earliest clear start (the Frenet timing keeps 0.3 m / 0.5 m clearances, plus the
+    # step's travel by which the rollout's own swept-box check grows the boxes)
     assert hits(dataclasses.replace(man, lat_delay=0.0))
     exact = min(d for d in np.arange(0.0, man.lat_delay + 1e-9, 0.1)
                 if not hits(dataclasses.replace(man, lat_delay=d)))
-    assert exact <= man.lat_delay <= exact + 0.5
+    assert exact <= man.lat_delay <= exact + 0.75
     free = roll_out(alongside, None, ctx)
     assert free.manoeuvres[acc].lat_delay == 0.0
     # staying in the oncoming lane can never reach Ω

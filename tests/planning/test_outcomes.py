@@ -52,7 +52,7 @@ def test_junction_late_pursuer_baseline_stops_hybrid_passes():
 
 def test_junction_early_pursuer_hybrid_stops_for_it():
     s = outcome("junction_yield", "hybrid")
-    assert s["stopped_before_junction"] is True and s["pursuer_detected_time_s"] is not None
+    assert s["stopped_before_junction"] is True and s["pursuer_detected_time_s"] >= 0.0  # NaN if never seen
 
 
 @pytest.mark.xfail(strict=True, reason="from its stop 3 m before the junction the ego sees ~20 m of the near "
@@ -67,17 +67,15 @@ def test_overtaking_baseline_stays_behind_the_truck(scenario):
     assert outcome(scenario, "baseline")["overtake_completed"] is False
 
 
-@pytest.mark.xfail(strict=True, reason="the hybrid's plans that pull out are rejected alongside the truck: a "
-                                       "hidden vehicle just ahead of the truck may be stopped, and the "
-                                       "abort's final stop behind the truck is not proven clear of it")
 def test_overtaking_late_oncoming_hybrid_completes():
-    assert outcome("overtake_complete", "hybrid")["overtake_completed"] is True
+    s = outcome("overtake_complete", "hybrid")
+    assert s["overtake_completed"] is True and s["max_lateral_m"] > 3.0
 
 
-@pytest.mark.xfail(strict=True, reason="as above: the hybrid never pulls out, so it has nothing to abort")
 def test_overtaking_early_oncoming_hybrid_edges_out_and_aborts():
     s = outcome("overtake_abort", "hybrid")
     assert s["max_lateral_m"] > 0.5 and s["overtake_completed"] is False
+    assert s["pursuer_detected_time_s"] < 10.0  # seen while edging out (NaN if never)
 
 
 def test_naive_planner_is_caught_colliding():

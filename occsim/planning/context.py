@@ -96,16 +96,22 @@ class PlanningContext:
         i = int(min(max((s - self.grid_s0) / self.grid_ds, 0), len(self.l_lo) - 1))
         return float(self.l_lo[i]), float(self.l_hi[i])
 
+    def predicted_occluders(self, tau: float, obstacles: Observed) -> Occluders:
+        """The static occluders plus the observed vehicles at their positions predicted
+        ``tau`` [s] from now."""
+        if not len(obstacles):
+            return self.statics
+        p = obstacles.predict(tau)
+        return self.statics.with_vehicles(p.x, p.y, p.yaw, p.length, p.width)
+
     def predicted_cleared(self, s: float, l: float, tau: float, obstacles: Observed,
-                          extra_boxes: np.ndarray | None = None) -> VisibleIntervals:
+                          occluders: Occluders | None = None) -> VisibleIntervals:
         """What the ego would see (and know to be free) from Frenet pose (s, l) ``tau`` [s]
-        from now, with the observed vehicles at their predicted positions."""
+        from now, with the observed vehicles at their predicted positions (``occluders``: those
+        of ``predicted_occluders(tau, obstacles)`` when the caller has them already)."""
         xy = self.route.path.position(s, l)
         z = float(self.route.path.elevation(s))
         sensor = Sensor(x=float(xy[0]), y=float(xy[1]), z=z, height=self.sensor_height, range=self.sensor_range)
-        occ = self.statics
-        if len(obstacles):
-            p = obstacles.predict(tau)
-            occ = occ.with_vehicles(p.x, p.y, p.yaw, p.length, p.width)
+        occ = occluders if occluders is not None else self.predicted_occluders(tau, obstacles)
         vis = lane_visibility(sensor, occ, self.samples, self.terrain, self.odd.h_min)
         return VisibleIntervals.from_mask(self.sample_lane, self.samples.s, vis.visible | vis.occupied, len(self.graph))

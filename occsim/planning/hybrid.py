@@ -53,6 +53,21 @@ class HybridPlanner(ModeMachinePlanner):
         def adversaries_at(k: int):
             return reach.at(k * dt)
 
+        # what depends on the node's time only (planning step k), computed once per search
+        occluders: dict[int, object] = {}
+        bodies: dict[int, object] = {}
+
+        def occluders_at(k: int, tau: float):
+            # every depth-k node has the same time (t = parent t + dt, from one root)
+            if k not in occluders:
+                occluders[k] = ctx.predicted_occluders(tau, view.obstacles)
+            return occluders[k]
+
+        def bodies_at(k: int):
+            if k not in bodies:
+                bodies[k] = observed_bodies(view.obstacles, ctx.graph, k * dt)
+            return bodies[k]
+
         def accept(parent: Node, child: EgoState, action) -> tuple[bool, object]:
             if not edges.clear(parent.state, action, child):
                 return False, None
@@ -63,11 +78,12 @@ class HybridPlanner(ModeMachinePlanner):
                 if parent.k == 0:
                     posterior = sets.prior
                 else:
-                    cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, parent.state.t - t0, view.obstacles)
+                    tau = parent.state.t - t0
+                    cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, tau, view.obstacles,
+                                                    occluders_at(parent.k, tau))
                     posterior = sets.prior.observe(cleared)
                 # the children's prior also knows the observed vehicles' predicted bodies free
-                sets.children = posterior.propagate(dt).observe(
-                    observed_bodies(view.obstacles, ctx.graph, (parent.k + 1) * dt))
+                sets.children = posterior.propagate(dt).observe(bodies_at(parent.k + 1))
             prior = sets.children
             shadows = merge_shadows(prior.as_arrays(), adversaries_at(parent.k + 1))
             if not plan_safe(child, shadows, view.obstacles, ctx.game):

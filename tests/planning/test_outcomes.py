@@ -1,8 +1,7 @@
 """The paper's qualitative outcomes on the built-in scenarios, with real SUMO (issue 6).
 
 Each (scenario, planner) episode runs once per session and the tests read its summary, the
-fields a user reads in ``summary.json``. Outcomes this version does not reach yet are strict
-xfails with the measured reason, so that they fail loudly the day they start to hold.
+fields a user reads in ``summary.json``.
 """
 
 from functools import lru_cache
@@ -55,11 +54,11 @@ def test_junction_early_pursuer_hybrid_stops_for_it():
     assert s["stopped_before_junction"] is True and s["pursuer_detected_time_s"] >= 0.0  # NaN if never seen
 
 
-@pytest.mark.xfail(strict=True, reason="from its stop 3 m before the junction the ego sees ~20 m of the near "
-                                       "lane past the trucks; crossing from rest needs ~40 m at 15 m/s, so "
-                                       "a sound planner cannot go and there is no creeping in this version")
 def test_junction_early_pursuer_hybrid_then_proceeds():
-    assert outcome("junction_yield", "hybrid")["goal_reached"]
+    s = outcome("junction_yield", "hybrid")
+    assert s["goal_reached"] and not s["collided"]
+    # it went only after the pursuer had passed: later than it would have without yielding
+    assert s["time_to_goal_s"] > outcome("junction_pass", "hybrid")["time_to_goal_s"] + 2.0
 
 
 @pytest.mark.parametrize("scenario", ["overtake_complete", "overtake_abort"])

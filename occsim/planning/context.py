@@ -109,9 +109,9 @@ class PlanningContext:
         """What the ego would see (and know to be free) from Frenet pose (s, l) ``tau`` [s]
         from now, with the observed vehicles at their predicted positions (``occluders``: those
         of ``predicted_occluders(tau, obstacles)`` when the caller has them already)."""
-        xy = self.route.path.position(s, l)
+        x, y = self.route.path.point(s, l)
         z = float(self.route.path.elevation(s))
-        sensor = Sensor(x=float(xy[0]), y=float(xy[1]), z=z, height=self.sensor_height, range=self.sensor_range)
+        sensor = Sensor(x=x, y=y, z=z, height=self.sensor_height, range=self.sensor_range)
         occ = occluders if occluders is not None else self.predicted_occluders(tau, obstacles)
         vis = lane_visibility(sensor, occ, self.samples, self.terrain, self.odd.h_min)
         return VisibleIntervals.from_mask(self.sample_lane, self.samples.s, vis.visible | vis.occupied, len(self.graph))

@@ -7,7 +7,9 @@ Frenet coordinates are ``(s, l)`` with ``l`` positive to the left of the travel 
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -73,6 +75,21 @@ class Polyline:
         base = self.xy[k] + t * (s - self.s[k])[..., None]
         normal = np.stack([-t[..., 1], t[..., 0]], axis=-1)
         return base + normal * l[..., None]
+
+    @cached_property
+    def _scalar_tables(self) -> tuple[list[float], list[tuple[float, float, float, float]]]:
+        rows = [(float(x), float(y), float(tx), float(ty))
+                for (x, y), (tx, ty) in zip(self.xy[:-1], self._tangent)]
+        return [float(v) for v in self.s], rows
+
+    def point(self, s: float, l: float = 0.0) -> tuple[float, float]:
+        """``position`` for one scalar pose, without numpy (called per search node); the same
+        arithmetic, so the same floats."""
+        ss, rows = self._scalar_tables
+        k = min(max(bisect.bisect_right(ss, s) - 1, 0), len(rows) - 1)
+        x, y, tx, ty = rows[k]
+        d = s - ss[k]
+        return x + tx * d + -ty * l, y + ty * d + tx * l
 
     def heading(self, s) -> np.ndarray:
         """Heading of the path at ``s`` [rad], counter-clockwise from +x."""

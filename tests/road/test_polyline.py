@@ -71,3 +71,14 @@ def test_route_through_the_junction_chains_the_internal_lane():
     assert route.length == pytest.approx(92.5 + net.lane(":J_3_0").length + 192.5, abs=1e-6)
     with pytest.raises(ValueError, match="not reachable"):
         build_route(net, ["S2J", "E2J"])
+
+
+def test_scalar_point_is_position_bit_for_bit():
+    """The search's scalar fast path gives exactly the vectorised floats (plans must not
+    depend on which one a caller uses), beyond the ends too."""
+    rng = np.random.default_rng(0)
+    p = Polyline.from_points(np.cumsum(rng.normal(size=(50, 2)), axis=0))
+    for _ in range(5000):
+        s, l = float(rng.uniform(-5, p.length + 5)), float(rng.uniform(-4, 4))
+        x, y = p.position(s, l)
+        assert p.point(s, l) == (float(x), float(y))

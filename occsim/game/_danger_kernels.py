@@ -1024,15 +1024,15 @@ def follow_reach(u, tau, a, d, V, delay):
 
 
 @njit(cache=True, inline="always")
-def shield_front(sx, sv, scap, t, plen):
+def shield_front(sx, sv, scap, t, d, plen):
     """Lowest front [m] at t of a pursuer whose rear starts ahead of an observed vehicle's
-    front (sx at t = 0, speed sv) in the same lane: the vehicle keeps its constant-speed
-    prediction (what the game assumes of observed vehicles, as the ego's collision checks do)
-    and cannot drive through it, and once the vehicle is at the lane's end (scap) the pursuer
-    is past it for good (it never reverses). -inf without a shield (sx = -inf)."""
+    front (sx at t = 0, speed sv) in the same lane: the vehicle cannot drive through it and
+    brakes at most d (it may brake for the pursuer: its constant-speed prediction is not
+    relied on here), and once the vehicle is at the lane's end (scap) the pursuer is past it
+    for good (it never reverses). -inf without a shield (sx = -inf)."""
     if sx == -INF:
         return -INF
-    return min(sx + sv * t, scap) + plen
+    return min(sx + dmin_(sv, t, d), scap) + plen
 
 
 @njit(cache=True, inline="always")
@@ -1095,9 +1095,9 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
     for n in range(nfirst, min(nlast, nf - 1) + 1):
         t0 = n * dt
         t1 = t0 + dt
-        xlo0 = max(x0lo + dmin_(v_lo, t0, d), shield_front(sx, sv, scap, t0, plen))
-        xhi0 = max(x0hi + dmax_(v_hi, t0, a, V), shield_front(sx, sv, scap, t0, plen))
-        xhi1 = max(x0hi + dmax_(v_hi, t1, a, V), shield_front(sx, sv, scap, t1, plen))
+        xlo0 = max(x0lo + dmin_(v_lo, t0, d), shield_front(sx, sv, scap, t0, d, plen))
+        xhi0 = max(x0hi + dmax_(v_hi, t0, a, V), shield_front(sx, sv, scap, t0, d, plen))
+        xhi1 = max(x0hi + dmax_(v_hi, t1, a, V), shield_front(sx, sv, scap, t1, d, plen))
         uhi0 = min(V, v_hi + a * t0)
         if shielded:
             uhi0 = max(uhi0, sv)
@@ -1153,8 +1153,8 @@ def box_danger_path(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lan
         return False
     # the final, stopped pose is held for ever: a pursuer not yet past it can still drive in
     tf = nf * dt
-    xlo_f = max(x0lo + dmin_(v_lo, tf, d), shield_front(sx, sv, scap, tf, plen))
-    Xupf = max(x0hi + dmax_(v_hi, tf, a, V), shield_front(sx, sv, scap, tf, plen))
+    xlo_f = max(x0lo + dmin_(v_lo, tf, d), shield_front(sx, sv, scap, tf, d, plen))
+    Xupf = max(x0hi + dmax_(v_hi, tf, a, V), shield_front(sx, sv, scap, tf, d, plen))
     uf = min(V, v_hi + a * tf)
     if shielded:
         uf = max(uf, sv)

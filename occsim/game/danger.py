@@ -22,15 +22,15 @@ trigger is the pursuer's front being in the lane (as SUMO reports lanes). A long
 the union of l_min-long ones moving together, so boxes use l_min.
 
 Shield. A pursuer state whose rear is ahead of an observed vehicle in the same lane stays
-ahead of that vehicle's front, which follows its constant-speed prediction (the game's model of
-observed vehicles, which the ego's collision checks already rely on), until the vehicle reaches
-the lane's end, by which time the pursuer has left the lane. This bounds the front from below
-beside full braking: a hidden car just ahead of an occluding truck cannot be standing where the
-truck will be, nor emerge behind it. States the vehicle would run into are treated as pushed
+ahead of that vehicle's front, which brakes at most d_max, until the vehicle reaches the lane's
+end, by which time the pursuer has left the lane. The vehicle's constant-speed prediction is
+not relied on: a truck may well brake for a slow car it hides (a campaign caught an earlier
+version that trusted the prediction). This bounds the front from below beside full braking: a
+hidden car just ahead of an occluding truck cannot stand where the truck's braking distance
+puts the truck, nor emerge behind it. States the vehicle would run into are treated as pushed
 along at its speed (the upper bounds of position and speed include the vehicle's), which
 over-approximates the states it leaves possible and keeps the test monotone in the box. The
-kernels take the vehicle from the observed ones (``shield_of``). Where the prediction fails (the truck brakes for a slower car it hides) the
-ego sees it at the next tick and re-verifies its plan against the new prediction.
+kernels take the vehicle from the observed ones (``shield_of``).
 
 After the rollout the ego stands still in Ω for ever: any pursuer not yet past its final
 occupancy can still drive into it and counts, except a follower braking behind it.
@@ -103,7 +103,7 @@ class Pursuer:
 class Shield:
     """An observed vehicle behind a box of pursuer states in the same lane (the kernels find
     it with ``shield_of``): no pursuer of the box can be overlapped by it, so their rears stay
-    ahead of its predicted front until the vehicle reaches the lane's end.
+    ahead of its front, braking at most d_max, until the vehicle reaches the lane's end.
 
     Attributes:
         front: the vehicle's front at the rollout's start, lane arc length [m].
@@ -229,7 +229,7 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
     nf = int(occ.n_steps[r]) - 1
 
     def pushed(t):
-        return -math.inf if shield is None else min(shield.front + shield.speed * t, shield.lane_end) + length
+        return -math.inf if shield is None else min(shield.front + _dmin(shield.speed, t, d), shield.lane_end) + length
 
     def lowest_front(t):
         return max(p_lo + length + _dmin(v_lo, t, d), pushed(t))

@@ -138,7 +138,8 @@ def random_strategies(rng, n: int, t: np.ndarray, a_max: float, d_max: float) ->
 def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank, pid: np.ndarray,
                      front0: np.ndarray, v0: np.ndarray, length: np.ndarray, width: np.ndarray,
                      accel: np.ndarray, vcap: np.ndarray, dt: float, t_end: np.ndarray,
-                     follower: str = "as_needed", floor: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+                     follower: str = "as_needed", floor: tuple[np.ndarray, np.ndarray] | None = None,
+                     with_possible: bool = False):
     """Execute manoeuvres against pursuers and report collisions.
 
     Pair i: the ego from ego0[i] executing man[i] (a Manoeuvre, closed form) until t_end[i];
@@ -150,8 +151,9 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     on for a step would leave it unable to stop before the ego's own stopping point at d_max
     ("as_needed", the most adversarial follower), or at once ("always"). ``floor`` = (f0, u):
     an observed vehicle ahead of which pair i's pursuer starts, front f0[i] at speed u[i] on its
-    first lane; the pursuer is never overlapped by it (a state that would fall behind its front
-    is held at it, at its speed) unless it is braking as the ego's follower. Returns (N, S): the footprints overlapped at some sample time.
+    first lane, braking at d_max; strategies that would let it fall behind that front are
+    impossible and never count as hits (unless it is braking as the ego's follower); with
+    ``with_possible`` the (N, S) mask of the others is returned too. Returns (N, S): the footprints overlapped at some sample time.
     """
     lim: EgoLimits = ctx.limits
     d = ctx.odd.d_max
@@ -173,6 +175,7 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     x = np.repeat(front0[:, None], n_strat, axis=1).astype(float)
     v = np.repeat(v0[:, None], n_strat, axis=1).astype(float)
     hit = np.zeros((n_pairs, n_strat), dtype=bool)
+    impossible = np.zeros((n_pairs, n_strat), dtype=bool)
     reach = np.hypot(lim.length, lim.width) / 2 + np.hypot(length, width)[:, None] / 2 + 0.05
     for k in range(n_t):
         px, py, ph, _ = bank.at(pid, x - length[:, None] / 2)
@@ -208,10 +211,14 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
         x = x + 0.5 * (v + v_new) * dt
         v = v_new
         if floor is not None:
-            f = (floor[0] + floor[1] * t[k] + dt * floor[1])[:, None] + length[:, None]
-            # a follower braking behind the ego is not pushed: the vehicle behind it is then a
-            # follower of the ego too, which Ω assumes brakes
-            held = (x < f) & ~duty
-            x = np.where(held, f, x)
-            v = np.where(held, np.maximum(v, floor[1][:, None]), v)
-    return hit
+            # the vehicle brakes as hard as the ODD allows: the lowest front the shield admits;
+            # a trajectory that falls behind it does not exist (the vehicle would run into it),
+            # except while it brakes as the ego's follower (the vehicle behind it is then a
+            # follower of the ego too, which Ω assumes brakes)
+            tk = t[k] + dt
+            u = floor[1]
+            f = (floor[0] + np.where(tk < u / d, u * tk - 0.5 * d * tk * tk, u * u / (2 * d)))[:, None] + length[:, None]
+            impossible |= (x < f - 1e-9) & ~duty
+    if floor is not None:
+        hit &= ~impossible
+    return (hit, ~impossible) if with_possible else hit

@@ -16,7 +16,7 @@ L_MIN = 3.0
 
 
 def _cases(rng, ctx, n):
-    """(ego, truck, pursuer rear, pursuer speed) with the pursuer somewhere in the 40 m ahead of
+    """(ego, truck, pursuer rear, pursuer speed) with the pursuer somewhere in the 12 m ahead of
     the truck, the ego behind, beside or ahead of the truck, in either lane or between."""
     g = ctx.graph
     k = g.index("E0_0")
@@ -27,7 +27,7 @@ def _cases(rng, ctx, n):
         u = float(rng.choice([12.0, rng.uniform(0, 20)]))
         c = ego.s + float(rng.uniform(-25, 25))
         truck = Observed.on_lanes(g, ["truck"], [k], [c], [u], [12.0], [2.5])
-        rear = c + 6.0 + float(rng.uniform(0, 40))
+        rear = c + 6.0 + float(rng.uniform(0, 12))
         yield ego, truck, k, rear, float(rng.uniform(0, ctx.lane_vmax[k])), c + 6.0, u
 
 
@@ -35,13 +35,12 @@ def test_rollouts_cleared_by_the_shield_survive_pursuers_that_respect_it():
     rng = np.random.default_rng(31)
     ctx = context("overtake")
     bank = PathBank(ctx, ctx.paths_of(ctx.graph.index("E0_0")))
-    egos, mans, fronts, speeds, floors, speeds_u, ends = [], [], [], [], [], [], []
-    n_shield_decides = 0
-    for ego, truck, k, rear, v, front, u in _cases(rng, ctx, 300):
+    egos, mans, fronts, speeds, floors, speeds_u, ends, decided = [], [], [], [], [], [], [], []
+    for ego, truck, k, rear, v, front, u in _cases(rng, ctx, 600):
         ro, _ = rollout_occupancy(ego, truck, ctx)
         safe = ~rollout_danger(ego, truck, ctx, k, [rear], [v], L_MIN)[:, 0]
         for m in np.nonzero(safe & (ro.status == RolloutStatus.FEASIBLE))[0]:
-            n_shield_decides += box_danger(ctx, int(m), k, rear, rear, v, v, L_MIN)
+            decided.append(box_danger(ctx, int(m), k, rear, rear, v, v, L_MIN))
             man = ro.manoeuvres[m]
             egos.append(ego)
             mans.append(man)
@@ -50,13 +49,16 @@ def test_rollouts_cleared_by_the_shield_survive_pursuers_that_respect_it():
             floors.append(front)
             speeds_u.append(u)
             ends.append(man.t_omega + man.v_cap / 8.0 + 3.0)
-    assert len(mans) > 300 and n_shield_decides > 60, (len(mans), n_shield_decides)
+    decided = np.array(decided)
+    assert len(mans) > 600 and decided.sum() > 25, (len(mans), decided.sum())
     t = np.arange(int(np.ceil(max(ends) / DT_SIM))) * DT_SIM
     strategies = np.concatenate([bang_bang_strategies(t, ctx.odd.a_max, ctx.odd.d_max, SWITCHES),
                                  random_strategies(rng, 6, t, ctx.odd.a_max, ctx.odd.d_max)])
     n = len(mans)
-    hit = simulate_pursuit(ctx, egos, mans, bank, np.zeros(n, dtype=np.int64), np.array(fronts), np.array(speeds),
+    hit, possible = simulate_pursuit(ctx, egos, mans, bank, np.zeros(n, dtype=np.int64), np.array(fronts), np.array(speeds),
                            np.full(n, L_MIN), np.full(n, 1.8), np.repeat(strategies[None], n, axis=0),
                            np.full(n, float(ctx.lane_vmax[ctx.graph.index("E0_0")])), DT_SIM, np.array(ends),
-                           floor=(np.array(floors), np.array(speeds_u)))
+                           floor=(np.array(floors), np.array(speeds_u)), with_possible=True)
+    # the strategies that respect the shield are most of them, also where it decides
+    assert possible.mean() > 0.5 and possible[decided].mean() > 0.15, (possible.mean(), possible[decided].mean())
     assert not hit.any(), [(egos[i], mans[i]) for i in np.nonzero(hit.any(axis=1))[0][:3]]

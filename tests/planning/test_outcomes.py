@@ -66,6 +66,11 @@ def test_overtaking_baseline_stays_behind_the_truck(scenario):
     assert outcome(scenario, "baseline")["overtake_completed"] is False
 
 
+@pytest.mark.xfail(strict=True, reason="the hybrid edges out and pulls out beside the truck but never commits "
+                                       "to passing it: a slow car the truck hides may make the truck brake "
+                                       "(a campaign caught a version that trusted the truck's constant speed), "
+                                       "and the game cannot yet use that the braking truck then stays between "
+                                       "that car and an ego dropping back behind it")
 def test_overtaking_late_oncoming_hybrid_completes():
     s = outcome("overtake_complete", "hybrid")
     assert s["overtake_completed"] is True and s["max_lateral_m"] > 3.0

@@ -46,11 +46,11 @@ def _random_box(rng, ctx, k, occ, m):
 
 
 def _random_shield(rng, ctx, k, box):
-    """Half the time an observed vehicle just behind the box (front up to 10 m behind its
+    """Half the time an observed vehicle just behind the box (front up to 3 m behind its
     rearmost state, any legal speed), as the kernels' shield_of would find it."""
     if rng.random() < 0.5:
         return None
-    return Shield(front=box[0] - float(rng.uniform(0, 10)), speed=float(rng.uniform(0, ctx.lane_vmax[k])),
+    return Shield(front=box[0] - float(rng.uniform(0, 3)), speed=float(rng.uniform(0, ctx.lane_vmax[k])),
                   lane_end=float(ctx.graph.length[k]))
 
 
@@ -75,7 +75,7 @@ def test_kernel_agrees_with_reference():
                     if shield is not None and not fast:
                         n_shielded += box_danger(ctx, m, k, *box, L_MIN)
     assert n >= 3000 and n_danger >= 150 and n - n_danger >= 150, n_danger
-    assert n_shielded >= 20, n_shielded
+    assert n_shielded >= 5, n_shielded  # (tests/game/test_shield.py samples where it matters)
 
 
 def test_box_is_dangerous_when_any_state_inside_is():

@@ -134,19 +134,15 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     incumbent: Node | None = None
     # seeds share prefixes (the edge-out creeps, the previous plan): each (node, action) is
     # checked once; the budget still counts every seed step, so plans do not depend on it
-    seen: dict[tuple[int, float, float], Node | None] = {}
-    kept: list[Node] = []
+    seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
     for seq in seeds or ():
         node = start
         for act in seq[:n_steps]:
             generated += 1
-            key = (id(node), float(act[0]), float(act[1]))
-            if key in seen:
-                node = seen[key]
-            else:
-                parent = node
-                node = seen[key] = child_of(parent, act)
-                kept.append(parent)  # ids stay valid while the memo lives
+            key = (node, float(act[0]), float(act[1]))
+            if key not in seen:
+                seen[key] = child_of(node, act)
+            node = seen[key]
             if node is None:
                 break
         if node is not None and node.k == n_steps and (incumbent is None or node.g < incumbent.g):

@@ -92,11 +92,15 @@ def leader_room(ctx: PlanningContext, view: WorldView) -> Callable[[EgoState], f
     if len(o) == 0:
         return lambda state: math.inf
 
+    # every complete plan ends at the same time: the vehicles' route poses once per time
+    poses: dict[float, list] = {}
+
     def room(state: EgoState) -> float:
-        now = ctx.game.observed_route_sl(o, state.t)
-        later = ctx.game.observed_route_sl(o, state.t + 1.0)
+        if state.t not in poses:
+            poses[state.t] = list(zip(ctx.game.observed_route_sl(o, state.t),
+                                      ctx.game.observed_route_sl(o, state.t + 1.0)))
         best = math.inf
-        for q, ((s, l, ok), (s1, _, ok1)) in enumerate(zip(now, later)):
+        for q, ((s, l, ok), (s1, _, ok1)) in enumerate(poses[state.t]):
             if not (ok and ok1) or abs(l - state.l) >= half_w + o.width[q] / 2:
                 continue
             gap = s - o.length[q] / 2 - (state.s + half_len) - CLEARANCE_M

@@ -32,6 +32,7 @@ class Node:
     g: float
     parent: "Node | None" = None
     payload: object = None
+    checked: bool = True   # False: pushed without its safety check, which runs when popped
 
     def path(self) -> list["Node"]:
         out, n = [], self
@@ -46,7 +47,7 @@ class SearchResult:
     """Attributes:
         nodes: the plan's nodes from the root, or empty when no plan was found.
         complete: whether the plan reaches the full horizon.
-        expanded: nodes expanded.  generated: children checked.  elapsed_ms: search time [ms].
+        expanded: nodes expanded.  generated: children checked (accept calls).  elapsed_ms: search time [ms].
     """
 
     nodes: tuple[Node, ...]
@@ -57,7 +58,7 @@ class SearchResult:
 
     def info(self) -> dict:
         """The numbers a planner reports for the trace."""
-        return {"nodes_expanded": self.expanded, "nodes_generated": self.generated,
+        return {"nodes_expanded": self.expanded, "nodes_checked": self.generated,
                 "search_ms": self.elapsed_ms, "plan_complete": self.complete}
 
 
@@ -69,23 +70,36 @@ def max_progress(v0: float, v_cap: float, a_max: float, t: float) -> float:
     return v0 * t_acc + 0.5 * a_max * t_acc ** 2 + v_cap * (t - t_acc)
 
 
+def max_progress_many(v0: np.ndarray, v_cap: float, a_max: float, t: float) -> np.ndarray:
+    """``max_progress`` for an array of start speeds."""
+    t_acc = np.minimum(np.maximum(v_cap - v0, 0.0) / a_max, t)
+    return np.where(v0 >= v_cap, v_cap * t, v0 * t_acc + 0.5 * a_max * t_acc ** 2 + v_cap * (t - t_acc))
+
+
 def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callable[[float], float],
            a_max: float, accept: Callable[[Node, EgoState, tuple[float, float]], tuple[bool, object]],
-           penalty: Callable[[EgoState, tuple[float, float]], float], root_payload: object = None,
-           max_expansions: int = 4000, max_children: int = 100000,
+           penalty: Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray],
+           root_payload: object = None,
+           max_expansions: int = 4000, max_checks: int = 100000,
            seeds: list[list[tuple[float, float]]] | None = None,
            tail_room: Callable[[EgoState], float] | None = None) -> SearchResult:
     """Find the plan of ``spec.horizon_steps`` edges with the least cost.
 
     ``accept(parent, child_state, action)`` decides whether a child is admissible (collision
-    and safety checks) and returns its payload. ``seeds`` are whole action sequences tried
-    first (e.g. constant decelerations, the previous plan): the cheapest that passes every
-    check becomes the incumbent, which bounds the search (nodes that cannot beat it are not
+    and safety checks) and returns its payload. ``penalty(s, l, a_lon, a_lat)`` gives the
+    planner's extra cost of the edges ending at (s, l) with those accelerations, for arrays.
+    ``seeds`` are whole action sequences tried first (e.g. constant decelerations, the
+    previous plan): the cheapest that passes every check becomes the incumbent, which bounds the search (nodes that cannot beat it are not
     expanded) and is returned if the budget runs out first. Without a complete plan the
     deepest accepted node with the least cost is returned with ``complete=False``.
 
-    The budget counts expansions and checked children, never wall time, so that a run is
-    reproducible: the same seed gives the same plan on any machine.
+    Children are checked lazily: pushed with their cost, and passed to ``accept`` only when
+    popped (the best open node) or when they complete a plan (a possible incumbent). A* pops
+    few of the children it generates, so most never cost a check; every node of a returned
+    plan has passed one.
+
+    The budget counts expansions and checks (``max_checks``), never wall time, so that a
+    run is reproducible: the same seed gives the same plan on any machine.
 
     ``tail_room(final_state)`` caps the progress a complete plan is credited with past the
     horizon (e.g. the room behind an observed leader); never below what a node is charged, so
@@ -105,47 +119,62 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         remaining = (n_steps - k) * dt
         return cap_root * remaining - max_progress(st.v_lon, cap_root, a_max, remaining)
 
-    def edge_cost(k: int, cap: float, st: EgoState, child: EgoState, a) -> float:
-        g = max(cap * dt - (child.s - st.s), 0.0) + penalty(child, a)
-        if k == n_steps:
-            reach = max_progress(child.v_lon, cap_root, a_max, tail)
-            if tail_room is not None:
-                reach = min(reach, tail_room(child))
-            g += cap_root * tail - reach
-        return g
+    def tail_cost(child: EgoState) -> float:
+        reach = max_progress(child.v_lon, cap_root, a_max, tail)
+        if tail_room is not None:
+            reach = min(reach, tail_room(child))
+        return cap_root * tail - reach
+
+    res_s, res_l, res_v = spec.resolution_s, spec.resolution_l, spec.resolution_v
 
     start = Node(k=0, state=root, action=(0.0, 0.0), g=0.0, payload=root_payload)
     expanded = generated = 0
 
-    def child_of(node: Node, act) -> Node | None:
-        st = node.state
-        cap = v_cap(st.s)
-        row = expand_one(st, float(act[0]), float(act[1]), dt, cap)
-        if not row[4] or abs(row[3]) > spec.v_lat_max + 1e-9:
-            return None
-        child = EgoState(s=row[0], l=row[1], v_lon=row[2], v_lat=row[3], t=st.t + dt)
-        a = (float(act[0]), float(act[1]))
-        ok, payload = accept(node, child, a)
-        if not ok:
-            return None
-        g = node.g + edge_cost(node.k + 1, cap, st, child, a)
-        return Node(k=node.k + 1, state=child, action=a, g=g, parent=node, payload=payload)
+    def seed_plan(seq) -> tuple[float, list[EgoState], list[tuple[float, float]], list[float]] | None:
+        """A seed's states, actions and edge costs if it passed every check (no checks run
+        here); None when its kinematics leave the lattice's limits."""
+        st = root
+        states, acts, caps = [], [], []
+        for act in seq:
+            cap = v_cap(st.s)
+            row = expand_one(st, float(act[0]), float(act[1]), dt, cap)
+            if not row[4] or abs(row[3]) > spec.v_lat_max + 1e-9:
+                return None
+            prev, st = st, EgoState(s=row[0], l=row[1], v_lon=row[2], v_lat=row[3], t=st.t + dt)
+            states.append(st)
+            acts.append((float(act[0]), float(act[1])))
+            caps.append(max(cap * dt - (st.s - prev.s), 0.0))
+        pen = penalty(np.array([x.s for x in states]), np.array([x.l for x in states]),
+                      np.array([a[0] for a in acts]), np.array([a[1] for a in acts]))
+        costs = [c + p for c, p in zip(caps, pen.tolist())]
+        costs[-1] += tail_cost(states[-1])
+        g = 0.0
+        for c in costs:
+            g += c
+        return g, states, acts, costs
 
     incumbent: Node | None = None
-    # seeds share prefixes (the edge-out creeps, the previous plan): each (node, action) is
-    # checked once; the budget still counts every seed step, so plans do not depend on it
+    # seeds are checked cheapest first, so the first that passes is the incumbent and every
+    # seed that could not beat it costs no check; they share prefixes (the edge-out creeps,
+    # the previous plan), so each (node, action) is checked once
     seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
-    for seq in seeds or ():
+    plans = [(i, seed_plan(seq[:n_steps])) for i, seq in enumerate(seeds or ()) if len(seq) >= n_steps]
+    ranked = sorted((plan[0], i, plan[1:]) for i, plan in plans if plan is not None)
+    for cost, _, (states, acts, costs) in ranked:
+        if incumbent is not None and cost >= incumbent.g:
+            break
         node = start
-        for act in seq[:n_steps]:
-            generated += 1
-            key = (node, float(act[0]), float(act[1]))
+        for child, a, c in zip(states, acts, costs):
+            key = (node, a[0], a[1])
             if key not in seen:
-                seen[key] = child_of(node, act)
+                generated += 1
+                ok, payload = accept(node, child, a)
+                seen[key] = Node(k=node.k + 1, state=child, action=a, g=node.g + c, parent=node,
+                                 payload=payload) if ok else None
             node = seen[key]
             if node is None:
                 break
-        if node is not None and node.k == n_steps and (incumbent is None or node.g < incumbent.g):
+        if node is not None:
             incumbent = node
     bound = incumbent.g if incumbent is not None else np.inf
     heap = [(h(0, root), 0, start)]
@@ -161,38 +190,58 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         key = node_key(node.k, node.state.s, node.state.l, node.state.v_lon, node.state.v_lat, spec)
         if key in closed:
             continue
+        if not node.checked:
+            # lazy checking: a child is checked only when it is the best open node, so the
+            # many children A* never pops cost no safety check (the check budget counts these)
+            if generated >= max_checks:
+                break
+            generated += 1
+            ok, payload = accept(node.parent, node.state, node.action)
+            if not ok:
+                continue
+            node.payload, node.checked = payload, True
         closed.add(key)
         if (node.k, -node.g) > (best_partial.k, -best_partial.g):
             best_partial = node
-        if expanded >= max_expansions or generated >= max_children:
+        if expanded >= max_expansions or generated >= max_checks:
             break
         expanded += 1
         st = node.state
         cap = v_cap(st.s)
         children = expand(st, actions, dt, cap)
-        for row, act in zip(children, actions):
-            if not row[4] or abs(row[3]) > spec.v_lat_max + 1e-9:
+        # the children's kinematics, keys and costs for the whole action set at once; only
+        # those worth pushing become Python objects
+        live = np.nonzero((children[:, 4] > 0) & (np.abs(children[:, 3]) <= spec.v_lat_max + 1e-9))[0]
+        C, A = children[live], actions[live]
+        k1 = node.k + 1
+        g_all = node.g + np.maximum(cap * dt - (C[:, 0] - st.s), 0.0) + penalty(C[:, 0], C[:, 1], A[:, 0], A[:, 1])
+        remaining = (n_steps - k1) * dt
+        h_all = cap_root * remaining - max_progress_many(C[:, 2], cap_root, a_max, remaining)
+        keys = np.rint(np.column_stack((C[:, 0] / res_s, C[:, 1] / res_l, C[:, 2] / res_v, C[:, 3] / res_v)))
+        for (ks, kl, kv, kvl), (s1, l1, v1, vl1), (a_lon, a_lat), g, hh in zip(
+                keys.astype(np.int64).tolist(), C[:, :4].tolist(), A.tolist(), g_all.tolist(), h_all.tolist()):
+            if (k1, ks, kl, kv, kvl) in closed:
                 continue
-            child = EgoState(s=float(row[0]), l=float(row[1]), v_lon=float(row[2]), v_lat=float(row[3]),
-                             t=st.t + dt)
-            ckey = node_key(node.k + 1, child.s, child.l, child.v_lon, child.v_lat, spec)
-            if ckey in closed:
+            child = EgoState(s=s1, l=l1, v_lon=v1, v_lat=vl1, t=st.t + dt)
+            a = (a_lon, a_lat)
+            if k1 == n_steps:
+                g += tail_cost(child)
+            if g + hh >= bound:
                 continue
-            generated += 1
-            a = (float(act[0]), float(act[1]))
-            ok, payload = accept(node, child, a)
-            if not ok:
+            nxt = Node(k=k1, state=child, action=a, g=g, parent=node, checked=False)
+            if k1 == n_steps:
+                # a complete plan is checked at once: if it passes it is the new incumbent
+                # (branch and bound), kept even if the budget runs out before it would be popped
+                if generated >= max_checks:
+                    continue
+                generated += 1
+                ok, payload = accept(node, child, a)
+                if ok:
+                    nxt.payload, nxt.checked = payload, True
+                    incumbent, bound = nxt, g
                 continue
-            g = node.g + edge_cost(node.k + 1, cap, st, child, a)
-            nxt = Node(k=node.k + 1, state=child, action=a, g=g, parent=node, payload=payload)
-            if nxt.k == n_steps and g < bound:
-                # a complete plan that passed every check: the new incumbent (branch and bound),
-                # kept even if the budget runs out before it is popped
-                incumbent, bound = nxt, g
-            fn = g + h(node.k + 1, child)
-            if fn < bound:
-                heapq.heappush(heap, (fn, counter, nxt))
-                counter += 1
+            heapq.heappush(heap, (g + hh, counter, nxt))
+            counter += 1
     elapsed = (time.perf_counter() - t0) * 1e3
     if incumbent is not None:
         return SearchResult(tuple(incumbent.path()), True, expanded, generated, elapsed)

@@ -5,6 +5,8 @@ state (in its own lane, braking to a standstill outside junctions, still clear o
 
 from __future__ import annotations
 
+from functools import partial
+
 import math
 
 import numpy as np
@@ -15,7 +17,7 @@ from occsim.planning import _frs_kernels as K
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import PlannerKind
-from occsim.planning.clearance import EdgeChecker, TICK_S, lane_penalty, leader_room
+from occsim.planning.clearance import EdgeChecker, TICK_S, lane_penalties, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import rollout_edge
 from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
@@ -79,10 +81,10 @@ def own_lane_centred(ctx: PlanningContext, st: EgoState) -> bool:
 class BaselinePlanner(ModeMachinePlanner):
     kind = PlannerKind.BASELINE
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 1500, max_children: int = 600):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 1500, max_checks: int = 600):
         super().__init__(ctx)
         self.max_expansions = max_expansions
-        self.max_children = max_children
+        self.max_checks = max_checks
 
     def _braking_clear(self, frs: FrsOccupancy, st: EgoState, tick: int) -> tuple[bool, float]:
         """Full braking straight on from ``st`` stays clear of the FRS; also the stop point."""
@@ -143,8 +145,8 @@ class BaselinePlanner(ModeMachinePlanner):
             return self._braking_clear(frs, child, tick)[0], None
 
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
-                     lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
-                     max_children=self.max_children,
+                     partial(lane_penalties, ctx), max_expansions=self.max_expansions,
+                     max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, view, self._previous_actions(view)),
                      tail_room=leader_room(ctx, view))
         self.last_info = res.info()

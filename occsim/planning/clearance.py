@@ -31,9 +31,14 @@ class EdgeChecker:
         self.boxes = np.zeros((n_ticks, max(len(o), 1), 4, 2))
         self.n_boxes = np.zeros(n_ticks, dtype=np.int64)
         if len(o):
-            for k in range(n_ticks):
-                p = o.predict(k * TICK_S)
-                self.boxes[k, :len(o)] = rectangle_corners(p.x, p.y, p.yaw, p.length, p.width)
+            # Observed.predict's straight-line prediction, for every tick at once
+            tau = (np.arange(n_ticks) * TICK_S)[:, None]
+            x = o.x + o.speed * tau * np.cos(o.yaw)
+            y = o.y + o.speed * tau * np.sin(o.yaw)
+            shape = x.shape
+            self.boxes[:, :len(o)] = rectangle_corners(
+                x.ravel(), y.ravel(), np.broadcast_to(o.yaw, shape).ravel(), np.broadcast_to(o.length, shape).ravel(),
+                np.broadcast_to(o.width, shape).ravel()).reshape(shape + (4, 2))
             self.n_boxes[:] = len(o)
         path = ctx.route.path
         self._path = (np.ascontiguousarray(path.xy), np.ascontiguousarray(path.s))
@@ -68,17 +73,13 @@ class EdgeChecker:
         return True
 
 
-def lane_penalty(ctx: PlanningContext, state: EgoState, action) -> float:
-    """Progress-equivalent cost [m] of one edge: off the lane centre, on the oncoming side,
-    lateral acceleration."""
-    lane_id, _ = ctx.route.lane_at(state.s)
-    lane_w = ctx.net.lane(lane_id).width
-    cost = 0.05 * abs(action[1]) + 0.02 * abs(action[0])
-    half = ctx.limits.width / 2
-    if state.l + half > lane_w / 2:       # over the centre line
-        cost += 0.3
-    cost += 0.05 * abs(state.l)
-    return cost
+def lane_penalties(ctx: PlanningContext, s: np.ndarray, l: np.ndarray, a_lon: np.ndarray,
+                   a_lat: np.ndarray) -> np.ndarray:
+    """Progress-equivalent cost [m] of edges ending at (s, l) with these accelerations: off
+    the lane centre, over the centre line (on the oncoming side), lateral acceleration."""
+    half_lane = ctx.route_lane_widths[ctx.route.lane_index_at(s)] / 2
+    over = l + ctx.limits.width / 2 > half_lane
+    return 0.05 * np.abs(a_lat) + 0.02 * np.abs(a_lon) + 0.3 * over + 0.05 * np.abs(l)
 
 
 def leader_room(ctx: PlanningContext, view: WorldView) -> Callable[[EgoState], float]:

@@ -84,6 +84,11 @@ class PlanningContext:
             grid_s0=float(game.grid.s0), grid_ds=float(game.grid.ds))
 
     @cached_property
+    def route_lane_widths(self) -> np.ndarray:
+        """Width of each lane of ``route.lane_ids`` [m]."""
+        return np.array([self.net.lane(l).width for l in self.route.lane_ids])
+
+    @cached_property
     def _limits(self) -> tuple[list[float], list[float]]:
         return [float(x) for x in self.limit_starts], [float(x) for x in self.limit_values]
 

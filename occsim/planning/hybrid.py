@@ -4,6 +4,8 @@ Theorem 1 check (PlanSafe) holds at the next waypoint."""
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from occsim.game.closed_loop import plan_safe
@@ -12,7 +14,7 @@ from occsim.game.hidden import HiddenSet
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import PlannerKind
-from occsim.planning.clearance import EdgeChecker, lane_penalty, leader_room
+from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
 from occsim.planning.plan import Plan
@@ -24,20 +26,21 @@ class _NodeSets:
     computed once on its first expansion, the set its children start from: the prior with that
     observation applied, propagated one planning step (``children``)."""
 
-    __slots__ = ("prior", "children")
+    __slots__ = ("prior", "children", "shadows")
 
     def __init__(self, prior: HiddenSet, children: HiddenSet | None = None):
         self.prior = prior
         self.children = children
+        self.shadows = None   # the children's pursuers for PlanSafe: their prior's shadows and the adversaries
 
 
 class HybridPlanner(ModeMachinePlanner):
     kind = PlannerKind.HYBRID
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 2000, max_children: int = 800):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 2000, max_checks: int = 100):
         super().__init__(ctx)
         self.max_expansions = max_expansions
-        self.max_children = max_children
+        self.max_checks = max_checks
 
     def verify(self, view: WorldView, nxt: EgoState) -> bool:
         tau = nxt.t - view.t
@@ -84,15 +87,14 @@ class HybridPlanner(ModeMachinePlanner):
                     posterior = sets.prior.observe(cleared)
                 # the children's prior also knows the observed vehicles' predicted bodies free
                 sets.children = posterior.propagate(dt).observe(bodies_at(parent.k + 1))
-            prior = sets.children
-            shadows = merge_shadows(prior.as_arrays(), adversaries_at(parent.k + 1))
-            if not plan_safe(child, shadows, view.obstacles, ctx.game):
+                sets.shadows = merge_shadows(sets.children.as_arrays(), adversaries_at(parent.k + 1))
+            if not plan_safe(child, sets.shadows, view.obstacles, ctx.game):
                 return False, None
-            return True, _NodeSets(prior)
+            return True, _NodeSets(sets.children)
 
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
-                     lambda st, a: lane_penalty(ctx, st, a), root_payload=_NodeSets(view.hidden),
-                     max_expansions=self.max_expansions, max_children=self.max_children,
+                     partial(lane_penalties, ctx), root_payload=_NodeSets(view.hidden),
+                     max_expansions=self.max_expansions, max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, view, self._previous_actions(view)),
                      tail_room=leader_room(ctx, view))
         self.last_info = res.info()

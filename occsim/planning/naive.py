@@ -4,13 +4,15 @@ fail: it must be caught colliding by adversarial pursuers."""
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from occsim.game.ego import EgoState
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Decision, Mode, Observation, Planner, PlannerKind, integrate
-from occsim.planning.clearance import EdgeChecker, lane_penalty, leader_room
+from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.plan import Plan, follow
 from occsim.planning.world import WorldView
@@ -19,13 +21,13 @@ from occsim.planning.world import WorldView
 class NaivePlanner(Planner):
     kind = PlannerKind.NAIVE
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, max_children: int = 400):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, max_checks: int = 400):
         super().__init__(ctx.limits)
         self.ctx = ctx
         self.plan: Plan | None = None
         self.t_replan = -np.inf
         self.max_expansions = max_expansions
-        self.max_children = max_children
+        self.max_checks = max_checks
         self.last_info: dict = {}
 
     def _previous_actions(self, view: WorldView):
@@ -42,8 +44,8 @@ class NaivePlanner(Planner):
             return edges.clear(parent.state, action, child), None
 
         res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
-                     lambda st, a: lane_penalty(ctx, st, a), max_expansions=self.max_expansions,
-                     max_children=self.max_children,
+                     partial(lane_penalties, ctx), max_expansions=self.max_expansions,
+                     max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, view, self._previous_actions(view)),
                      tail_room=leader_room(ctx, edges.view))
         self.last_info = res.info()

@@ -8,6 +8,7 @@ only pay off late (pulling out past an occluder, then overtaking) are found thro
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Callable
 
 import numpy as np
@@ -49,13 +50,14 @@ def _lateral_step(l: float, v: float, target: float, spec: LatticeSpec) -> float
     brake laterally once the stopping distance reaches the remaining offset."""
     dt = spec.step_s
     a_stop = max(abs(x) for x in spec.a_lat) or 1.0
-    best, best_err = 0.0, np.inf
+    best, best_err = 0.0, math.inf
     for a in spec.a_lat:
         v1 = v + a * dt
         if abs(v1) > spec.v_lat_max + 1e-9:
             continue
         l1 = l + v * dt + 0.5 * a * dt * dt
-        stop = l1 + np.sign(v1) * v1 * v1 / (2 * a_stop)
+        # plain floats: this runs for every step of every lateral seed
+        stop = l1 + (1.0 if v1 > 0 else -1.0 if v1 < 0 else 0.0) * v1 * v1 / (2 * a_stop)
         err = abs(stop - target) + 1e-3 * abs(a)
         if err < best_err - 1e-12:
             best, best_err = a, err

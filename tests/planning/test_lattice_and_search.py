@@ -74,7 +74,7 @@ def test_astar_finds_the_brute_force_optimum_under_a_wall():
     root = EgoState(s=0.0, l=0.0, v_lon=10.0)
     ok = lambda st: not (st.s > 30.0 and st.t < 1.5 + 1e-9) and st.s <= 40.0
     res = search(root, spec, actions, lambda s: 20.0, 4.0, lambda p, c, a: (ok(c), None),
-                 lambda st, a: 0.0, max_expansions=100000)
+                 lambda s, l, al, at: np.zeros(len(s)), max_expansions=100000)
     assert res.complete
     cost = sum(20.0 * 0.5 - (b.state.s - a.state.s) for a, b in zip(res.nodes, res.nodes[1:]))
     assert cost == pytest.approx(_brute_force_best(root, spec, actions, 20.0, ok))
@@ -85,7 +85,7 @@ def test_a_seed_plan_is_returned_when_the_search_has_no_budget():
     spec = LatticeSpec(horizon_steps=5)
     actions = edge_actions(spec, EgoLimits())
     root = EgoState(s=0.0, l=0.0, v_lon=10.0)
-    res = search(root, spec, actions, lambda s: 20.0, 4.0, lambda p, c, a: (True, None), lambda st, a: 0.0,
+    res = search(root, spec, actions, lambda s: 20.0, 4.0, lambda p, c, a: (True, None), lambda s, l, al, at: np.zeros(len(s)),
                  max_expansions=0, seeds=constant_seeds(spec))
     assert res.complete and len(res.nodes) == 6
     assert all(n.action == (4.0, 0.0) for n in res.nodes[1:])   # the cheapest constant seed
@@ -129,3 +129,29 @@ def test_one_action_expansion_is_the_vectorised_one():
         for row, (a, al) in zip(rows, acts):
             one = expand_one(st, float(a), float(al), spec.step_s, 15.0)
             assert one[:4] == pytest.approx(tuple(row[:4]), abs=1e-12) and one[4] == bool(row[4])
+
+
+def test_lazy_checks_every_plan_node_passed_one_and_the_budget_caps_them():
+    spec = LatticeSpec(horizon_steps=6)
+    actions = edge_actions(spec, EgoLimits())
+    root = EgoState(s=0.0, l=0.0, v_lon=10.0)
+    passed, calls = set(), []
+
+    def accept(parent, child, a):
+        calls.append(child)
+        ok = not (child.l > 0.2 and child.s > 12.0)   # a forbidden region beside the lane
+        if ok:
+            passed.add(id(child))
+        return ok, None
+
+    res = search(root, spec, actions, lambda s: 20.0, 4.0, accept, lambda s, l, al, at: 0.1 * np.abs(l),
+                 max_expansions=100000)
+    assert res.complete
+    assert all(id(n.state) in passed for n in res.nodes[1:])
+    assert res.generated == len(calls)
+    # lazily, most generated children are never checked: far fewer checks than children
+    assert len(calls) < res.expanded * len(actions) / 4
+    capped = []
+    search(root, spec, actions, lambda s: 20.0, 4.0, lambda p, c, a: (capped.append(c) or True, None),
+           lambda s, l, al, at: np.zeros(len(s)), max_expansions=100000, max_checks=7)
+    assert len(capped) == 7

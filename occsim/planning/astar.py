@@ -19,10 +19,10 @@ from typing import Callable
 import numpy as np
 
 from occsim.game.ego import EgoState
-from occsim.planning.lattice import LatticeSpec, expand, expand_one, node_key
+from occsim.planning.lattice import LatticeSpec, expand, node_key
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)
 class Node:
     """A search node. ``payload`` is planner-specific (e.g. the node's own hidden set)."""
 
@@ -33,6 +33,7 @@ class Node:
     parent: "Node | None" = None
     payload: object = None
     checked: bool = True   # False: pushed without its safety check, which runs when popped
+    key: tuple | None = None   # the duplicate-pruning key (``node_key``), when already known
 
     def path(self) -> list["Node"]:
         out, n = [], self
@@ -130,44 +131,69 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     start = Node(k=0, state=root, action=(0.0, 0.0), g=0.0, payload=root_payload)
     expanded = generated = 0
 
-    def seed_plan(seq) -> tuple[float, list[EgoState], list[tuple[float, float]], list[float]] | None:
-        """A seed's states, actions and edge costs if it passed every check (no checks run
-        here); None when its kinematics leave the lattice's limits."""
-        st = root
-        states, acts, caps = [], [], []
-        for act in seq:
-            cap = v_cap(st.s)
-            row = expand_one(st, float(act[0]), float(act[1]), dt, cap)
-            if not row[4] or abs(row[3]) > spec.v_lat_max + 1e-9:
-                return None
-            prev, st = st, EgoState(s=row[0], l=row[1], v_lon=row[2], v_lat=row[3], t=st.t + dt)
-            states.append(st)
-            acts.append((float(act[0]), float(act[1])))
-            caps.append(max(cap * dt - (st.s - prev.s), 0.0))
-        pen = penalty(np.array([x.s for x in states]), np.array([x.l for x in states]),
-                      np.array([a[0] for a in acts]), np.array([a[1] for a in acts]))
-        costs = [c + p for c, p in zip(caps, pen.tolist())]
-        costs[-1] += tail_cost(states[-1])
-        g = 0.0
-        for c in costs:
-            g += c
-        return g, states, acts, costs
+    def seed_plans(seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
+        """(cost, index, states (n, 4), actions, edge costs) of every seed whose kinematics
+        stay inside the lattice's limits, computed for all seeds at once: what each plan would
+        cost if it passed every check (no checks run here). ``expand_one``'s arithmetic."""
+        if not seqs:
+            return []
+        acts = np.array(seqs, dtype=np.float64).reshape(len(seqs), n_steps, 2)
+        m = len(seqs)
+        X = np.empty((m, n_steps, 4))
+        cost = np.empty((m, n_steps))
+        s, l, v, vl = (np.full(m, x) for x in (root.s, root.l, root.v_lon, root.v_lat))
+        ok = np.ones(m, dtype=bool)
+        for k in range(n_steps):
+            a, al = acts[:, k, 0], acts[:, k, 1]
+            cap = np.array([v_cap(x) for x in s.tolist()])
+            v1 = v + a * dt
+            ds = v * dt + 0.5 * a * dt * dt
+            stop = v1 < 0
+            if stop.any():
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    ds = np.where(stop, np.where(a < 0, v * v / (-2 * a), 0.0), ds)
+                v1 = np.where(stop, 0.0, v1)
+            vl1 = vl + al * dt
+            ok &= (v1 <= cap + 1e-9) & (np.abs(vl1) <= spec.v_lat_max + 1e-9)
+            s1 = s + ds
+            cost[:, k] = np.maximum(cap * dt - (s1 - s), 0.0)
+            s, l, v, vl = s1, l + (vl * dt + 0.5 * al * dt * dt), v1, vl1
+            X[:, k] = np.column_stack((s, l, v, vl))
+        cost += penalty(X[:, :, 0].ravel(), X[:, :, 1].ravel(), acts[:, :, 0].ravel(),
+                        acts[:, :, 1].ravel()).reshape(m, n_steps)
+        out = []
+        for i in np.nonzero(ok)[0].tolist():
+            costs = cost[i].tolist()
+            fs, fl, fv, fvl = X[i, -1].tolist()
+            costs[-1] += tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=times[-1]))
+            g = 0.0
+            for c in costs:
+                g += c
+            out.append((g, i, X[i], [(float(x), float(y)) for x, y in acts[i].tolist()], costs))
+        return out
+
+    # node times accumulate step by step, as the search's children do
+    times = [root.t]
+    for _ in range(n_steps):
+        times.append(times[-1] + dt)
+    times = times[1:]
 
     incumbent: Node | None = None
     # seeds are checked cheapest first, so the first that passes is the incumbent and every
     # seed that could not beat it costs no check; they share prefixes (the edge-out creeps,
     # the previous plan), so each (node, action) is checked once
     seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
-    plans = [(i, seed_plan(seq[:n_steps])) for i, seq in enumerate(seeds or ()) if len(seq) >= n_steps]
-    ranked = sorted((plan[0], i, plan[1:]) for i, plan in plans if plan is not None)
-    for cost, _, (states, acts, costs) in ranked:
+    for cost, _, states, acts, costs in sorted(seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]),
+                                               key=lambda p: (p[0], p[1])):
         if incumbent is not None and cost >= incumbent.g:
             break
         node = start
-        for child, a, c in zip(states, acts, costs):
+        for k, (a, c) in enumerate(zip(acts, costs)):
             key = (node, a[0], a[1])
             if key not in seen:
                 generated += 1
+                cs, cl, cv, cvl = states[k].tolist()
+                child = EgoState(s=cs, l=cl, v_lon=cv, v_lat=cvl, t=times[k])
                 ok, payload = accept(node, child, a)
                 seen[key] = Node(k=node.k + 1, state=child, action=a, g=node.g + c, parent=node,
                                  payload=payload) if ok else None
@@ -187,7 +213,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
             break  # nothing left can beat the incumbent
         if node.k == n_steps:
             return SearchResult(tuple(node.path()), True, expanded, generated, (time.perf_counter() - t0) * 1e3)
-        key = node_key(node.k, node.state.s, node.state.l, node.state.v_lon, node.state.v_lat, spec)
+        key = node.key or node_key(node.k, node.state.s, node.state.l, node.state.v_lon, node.state.v_lat, spec)
         if key in closed:
             continue
         if not node.checked:
@@ -220,7 +246,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         keys = np.rint(np.column_stack((C[:, 0] / res_s, C[:, 1] / res_l, C[:, 2] / res_v, C[:, 3] / res_v)))
         for (ks, kl, kv, kvl), (s1, l1, v1, vl1), (a_lon, a_lat), g, hh in zip(
                 keys.astype(np.int64).tolist(), C[:, :4].tolist(), A.tolist(), g_all.tolist(), h_all.tolist()):
-            if (k1, ks, kl, kv, kvl) in closed:
+            ckey = (k1, ks, kl, kv, kvl)
+            if ckey in closed:
                 continue
             child = EgoState(s=s1, l=l1, v_lon=v1, v_lat=vl1, t=st.t + dt)
             a = (a_lon, a_lat)
@@ -228,7 +255,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
                 g += tail_cost(child)
             if g + hh >= bound:
                 continue
-            nxt = Node(k=k1, state=child, action=a, g=g, parent=node, checked=False)
+            nxt = Node(k=k1, state=child, action=a, g=g, parent=node, checked=False, key=ckey)
             if k1 == n_steps:
                 # a complete plan is checked at once: if it passes it is the new incumbent
                 # (branch and bound), kept even if the budget runs out before it would be popped

@@ -61,11 +61,12 @@ def expand(state: EgoState, actions: np.ndarray, dt: float, v_cap: float) -> np.
     v0 = state.v_lon
     v1 = v0 + a_lon * dt
     ds = v0 * dt + 0.5 * a_lon * dt * dt
-    stop = v1 < 0
-    # braking to a stop inside the step: it stands still for the rest of it
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ds = np.where(stop, np.where(a_lon < 0, v0 * v0 / (-2 * a_lon), 0.0), ds)
-    v1 = np.where(stop, 0.0, v1)
+    # braking to a stop inside the step: it stands still for the rest of it (a few rows, in
+    # plain floats: this runs once per search expansion)
+    for i in np.nonzero(v1 < 0)[0].tolist():
+        a = float(a_lon[i])
+        ds[i] = v0 * v0 / (-2 * a) if a < 0 else 0.0
+        v1[i] = 0.0
     feasible = v1 <= v_cap + 1e-9
     vl1 = state.v_lat + a_lat * dt
     dl = state.v_lat * dt + 0.5 * a_lat * dt * dt

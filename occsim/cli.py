@@ -111,7 +111,8 @@ def _add_runner_options(p: argparse.ArgumentParser) -> None:
     where.add_argument("--dask", metavar="ADDRESS", help="Dask scheduler address, or 'local' for a local cluster")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--fresh", action="store_true",
-                   help="run everything again, ignoring earlier results in the folder (after code changes)")
+                   help="run everything again, ignoring earlier results in the folder (rows from other "
+                        "occsim code or other scenario files are rerun anyway)")
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:

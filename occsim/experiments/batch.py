@@ -25,6 +25,7 @@ from pathlib import Path
 import pandas as pd
 
 from occsim.errors import OccsimInputError
+from occsim.experiments.code_version import code_digest
 from occsim.experiments.grid import Experiment, RunSpec
 from occsim.experiments.journal import Journal, read_journal
 from occsim.experiments.outputs import atomic_write_bytes, write_trace
@@ -73,12 +74,14 @@ def _remove_stale_temporaries(out_dir: Path) -> None:
 
 def missing_runs(experiment: Experiment, done: dict[str, dict], out_dir: Path, retry_errors: bool) -> list[RunSpec]:
     """Runs of the grid with no journalled row, a stale one (the scenario or its SUMO files
-    changed since), an error row (if retrying), or a kept trace or scene gone missing."""
+    changed since, or the row came from other occsim code), an error row (if retrying), or a
+    kept trace or scene gone missing."""
     out = []
+    code = code_digest()
     for run in experiment.runs:
         row = done.get(run.run_id)
         ok = row is not None and row.get("status") == STATUS_OK
-        stale = row is not None and row.get("scenario_digest") != run.digest
+        stale = row is not None and (row.get("scenario_digest") != run.digest or row.get("code_digest") != code)
         if row is None or stale or (retry_errors and not ok):
             out.append(run)
         elif ok and ((run.keep_trace and not trace_path(out_dir, run.run_id).exists())
@@ -137,8 +140,9 @@ def _progress(total: int, initial: int, name: str, enabled: bool):
 def run_batch(experiment: Experiment, out_dir: Path, runner, *, retry_errors: bool = False, fresh: bool = False,
               progress: bool = True, table_interval_s: float = 1.0) -> BatchResult:
     """Run the experiment's missing runs on ``runner`` (a ``ProcessRunner`` or ``DaskRunner``;
-    it is entered only if there is something to run, and may already be open). ``fresh``
-    runs everything again (for code changes the scenario digest cannot see)."""
+    it is entered only if there is something to run, and may already be open). Rows that
+    another version of occsim's code or other scenario files produced are rerun; ``fresh``
+    runs everything again (e.g. after a SUMO upgrade, which neither digest sees)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     with exclusive(out_dir):

@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 
 ID_COLUMNS = ["run_id", "status", "error", "scenario", "scenario_name", "variant", "planner", "seed", "overrides",
-              "scenario_digest"]
+              "scenario_digest", "code_digest"]
 
 
 def is_timing_column(name: str) -> bool:

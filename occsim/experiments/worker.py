@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
+from occsim.experiments.code_version import code_digest
 from occsim.experiments.grid import RunSpec, load_scenario_values
 
 # libsumo holds one simulation per process: a Dask worker with several threads must still run
@@ -36,7 +37,8 @@ def parameter_row(spec: RunSpec) -> dict:
     """The columns that identify a run (before any summary field)."""
     row = {"run_id": spec.run_id, "status": "", "error": "", "scenario": spec.scenario,
            "planner": spec.planner.value, "seed": spec.seed, "overrides": spec.overrides_text(),
-           "scenario_name": spec.scenario_name, "variant": spec.variant, "scenario_digest": spec.digest}
+           "scenario_name": spec.scenario_name, "variant": spec.variant, "scenario_digest": spec.digest,
+           "code_digest": code_digest()}
     for key, value in spec.overrides:
         row[f"param.{key}"] = value
     return row

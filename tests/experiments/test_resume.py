@@ -91,3 +91,19 @@ def test_fresh_runs_everything_and_sets_the_old_journal_aside(experiment_file, t
     assert fresh.ran == [0, 1, 2] and result.skipped == 0
     assert (out / "journal.prev.jsonl").read_text() == old
     assert (out / JOURNAL).read_text().count("\n") == 3
+
+
+def test_rows_from_other_code_are_stale(experiment_file, tmp_path):
+    import json
+
+    path = _setup(experiment_file)
+    out = tmp_path / "out"
+    run_batch(load_experiment(path), out, RecordingRunner(), progress=False)
+    lines = (out / JOURNAL).read_text().splitlines()
+    rows = [json.loads(line) for line in lines]
+    assert len({r["code_digest"] for r in rows}) == 1
+    rows[1]["code_digest"] = "0" * 16     # as if another version of occsim had run seed 1
+    (out / JOURNAL).write_text("".join(json.dumps(r) + "\n" for r in rows))
+    rerun = RecordingRunner()
+    result = run_batch(load_experiment(path), out, rerun, progress=False)
+    assert rerun.ran == [1] and len(result.table) == 3 and result.table["code_digest"].nunique() == 1

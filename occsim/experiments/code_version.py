@@ -1,0 +1,23 @@
+"""A digest of occsim's own source code: a batch resumes only rows that the same code
+produced, so results in one table never mix code versions (the scenario digest sees the
+scenario and network files, not the planner)."""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+from pathlib import Path
+
+
+@functools.lru_cache(maxsize=1)
+def code_digest() -> str:
+    """16 hex digits over the relative paths and bytes of every ``.py`` file of the package;
+    the same for any checkout of the same code."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py"), key=lambda p: p.relative_to(root).as_posix()):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(b"\0")
+        h.update(path.read_bytes())
+        h.update(b"\0")
+    return h.hexdigest()[:16]

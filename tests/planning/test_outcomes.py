@@ -66,11 +66,12 @@ def test_overtaking_baseline_stays_behind_the_truck(scenario):
     assert outcome(scenario, "baseline")["overtake_completed"] is False
 
 
-@pytest.mark.xfail(strict=True, reason="the hybrid edges out and pulls out beside the truck but never commits "
-                                       "to passing it: a slow car the truck hides may make the truck brake "
-                                       "(a campaign caught a version that trusted the truck's constant speed), "
-                                       "and the game cannot yet use that the braking truck then stays between "
-                                       "that car and an ego dropping back behind it")
+@pytest.mark.xfail(strict=True, reason="the hybrid pulls out and can accelerate in the oncoming lane, but "
+                                       "PlanSafe fails once it is alongside the truck: a car hidden in the "
+                                       "wedge just ahead of the truck may brake, the truck may brake for it "
+                                       "(the campaign caught a version that trusted the truck's constant "
+                                       "speed), and from alongside the ego can neither get behind a truck "
+                                       "braking at d_max nor merge ahead past that car")
 def test_overtaking_late_oncoming_hybrid_completes():
     s = outcome("overtake_complete", "hybrid")
     assert s["overtake_completed"] is True and s["max_lateral_m"] > 3.0

@@ -90,8 +90,9 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     and safety checks) and returns its payload. ``penalty(s, l, a_lon, a_lat)`` gives the
     planner's extra cost of the edges ending at (s, l) with those accelerations, for arrays.
     ``seeds`` are whole action sequences tried first (e.g. constant decelerations, the
-    previous plan): the cheapest that passes every check becomes the incumbent, which bounds the search (nodes that cannot beat it are not
-    expanded) and is returned if the budget runs out first. Without a complete plan the
+    previous plan): the cheapest that passes every check becomes the incumbent, which bounds
+    the search (nodes that cannot beat it are not expanded) and is returned if the budget runs
+    out first. Without a complete plan the
     deepest accepted node with the least cost is returned with ``complete=False``.
 
     Children are checked lazily: pushed with their cost, and passed to ``accept`` only when
@@ -208,9 +209,17 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     closed: set[tuple] = set()
     best_partial = start
     while heap:
-        f, _, node = heapq.heappop(heap)
+        entry = heapq.heappop(heap)
+        f, node = entry[0], entry[2]
         if f >= bound - 1e-9:
             break  # nothing left can beat the incumbent
+        if node is None:
+            # a child pushed as plain values: it becomes a Node only now that it is popped
+            _, _, _, parent, s1, l1, v1, vl1, a, g, key = entry
+            if key in closed:
+                continue
+            node = Node(k=parent.k + 1, state=EgoState(s=s1, l=l1, v_lon=v1, v_lat=vl1, t=parent.state.t + dt),
+                        action=a, g=g, parent=parent, checked=False, key=key)
         if node.k == n_steps:
             return SearchResult(tuple(node.path()), True, expanded, generated, (time.perf_counter() - t0) * 1e3)
         key = node.key or node_key(node.k, node.state.s, node.state.l, node.state.v_lon, node.state.v_lat, spec)
@@ -249,25 +258,24 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
             ckey = (k1, ks, kl, kv, kvl)
             if ckey in closed:
                 continue
-            child = EgoState(s=s1, l=l1, v_lon=v1, v_lat=vl1, t=st.t + dt)
             a = (a_lon, a_lat)
-            if k1 == n_steps:
-                g += tail_cost(child)
-            if g + hh >= bound:
-                continue
-            nxt = Node(k=k1, state=child, action=a, g=g, parent=node, checked=False, key=ckey)
             if k1 == n_steps:
                 # a complete plan is checked at once: if it passes it is the new incumbent
                 # (branch and bound), kept even if the budget runs out before it would be popped
-                if generated >= max_checks:
+                child = EgoState(s=s1, l=l1, v_lon=v1, v_lat=vl1, t=st.t + dt)
+                g += tail_cost(child)
+                if g + hh >= bound or generated >= max_checks:
                     continue
                 generated += 1
                 ok, payload = accept(node, child, a)
                 if ok:
-                    nxt.payload, nxt.checked = payload, True
-                    incumbent, bound = nxt, g
+                    incumbent = Node(k=k1, state=child, action=a, g=g, parent=node, payload=payload, key=ckey)
+                    bound = g
                 continue
-            heapq.heappush(heap, (g + hh, counter, nxt))
+            if g + hh >= bound:
+                continue
+            # most pushed children are never popped: plain values until they are
+            heapq.heappush(heap, (g + hh, counter, None, node, s1, l1, v1, vl1, a, g, ckey))
             counter += 1
     elapsed = (time.perf_counter() - t0) * 1e3
     if incumbent is not None:

@@ -19,7 +19,8 @@ from typing import Callable
 import numpy as np
 
 from occsim.game.ego import EgoState
-from occsim.planning.lattice import LatticeSpec, expand, node_key
+from occsim.planning._search_kernels import expand_children
+from occsim.planning.lattice import LatticeSpec, node_key
 
 
 @dataclass(eq=False, slots=True)
@@ -243,18 +244,15 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         expanded += 1
         st = node.state
         cap = v_cap(st.s)
-        children = expand(st, actions, dt, cap)
-        # the children's kinematics, keys and costs for the whole action set at once; only
-        # those worth pushing become Python objects
-        live = np.nonzero((children[:, 4] > 0) & (np.abs(children[:, 3]) <= spec.v_lat_max + 1e-9))[0]
-        C, A = children[live], actions[live]
         k1 = node.k + 1
-        g_all = node.g + np.maximum(cap * dt - (C[:, 0] - st.s), 0.0) + penalty(C[:, 0], C[:, 1], A[:, 0], A[:, 1])
-        remaining = (n_steps - k1) * dt
-        h_all = cap_root * remaining - max_progress_many(C[:, 2], cap_root, a_max, remaining)
-        keys = np.rint(np.column_stack((C[:, 0] / res_s, C[:, 1] / res_l, C[:, 2] / res_v, C[:, 3] / res_v)))
+        # the children's kinematics, keys and costs for the whole action set in one kernel
+        # call; only those worth pushing become Python values
+        live, C, base, h_all, keys = expand_children(st.s, st.l, st.v_lon, st.v_lat, actions, dt, cap, spec.v_lat_max,
+                                                     cap_root, a_max, (n_steps - k1) * dt, res_s, res_l, res_v)
+        A = actions[live]
+        g_all = node.g + base + penalty(C[:, 0], C[:, 1], A[:, 0], A[:, 1])
         for (ks, kl, kv, kvl), (s1, l1, v1, vl1), (a_lon, a_lat), g, hh in zip(
-                keys.astype(np.int64).tolist(), C[:, :4].tolist(), A.tolist(), g_all.tolist(), h_all.tolist()):
+                keys.tolist(), C.tolist(), A.tolist(), g_all.tolist(), h_all.tolist()):
             ckey = (k1, ks, kl, kv, kvl)
             if ckey in closed:
                 continue

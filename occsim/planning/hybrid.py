@@ -86,7 +86,8 @@ class HybridPlanner(ModeMachinePlanner):
                                                     occluders_at(parent.k, tau))
                     posterior = sets.prior.observe(cleared)
                 # the children's prior also knows the observed vehicles' predicted bodies free
-                sets.children = posterior.propagate(dt).observe(bodies_at(parent.k + 1))
+                # (propagated and observed in one kernel call)
+                sets.children = posterior.step(dt, bodies_at(parent.k + 1))
                 sets.shadows = merge_shadows(sets.children.as_arrays(), adversaries_at(parent.k + 1))
             if not plan_safe(child, sets.shadows, view.obstacles, ctx.game):
                 return False, None

@@ -80,18 +80,22 @@ class Observed:
         without it every vehicle moves straight along its current heading.
         """
         lane_s = np.where(self.lane >= 0, self.lane_s + self.speed * tau, self.lane_s)
+        sx, sy = self.straight_ahead(tau)
         if graph is not None and len(self):
             x, y, yaw = _lane_pose(graph, self.lane, lane_s)
             off = self.lane < 0
-            x = np.where(off, self.x + self.speed * tau * np.cos(self.yaw), x)
-            y = np.where(off, self.y + self.speed * tau * np.sin(self.yaw), y)
+            x = np.where(off, sx, x)
+            y = np.where(off, sy, y)
             yaw = np.where(off, self.yaw, yaw)
         else:
-            x = self.x + self.speed * tau * np.cos(self.yaw)
-            y = self.y + self.speed * tau * np.sin(self.yaw)
-            yaw = self.yaw
+            x, y, yaw = sx, sy, self.yaw
         return Observed(ids=self.ids, lane=self.lane, lane_s=lane_s, speed=self.speed,
                         length=self.length, width=self.width, x=x, y=y, yaw=yaw, t=self.t + tau)
+
+    def straight_ahead(self, tau) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (x, y) after driving straight along the current heading for ``tau`` [s]
+        (a float, or an array of shape (T, 1) for T times at once: (T, N) each)."""
+        return self.x + self.speed * tau * np.cos(self.yaw), self.y + self.speed * tau * np.sin(self.yaw)
 
     def without(self, vehicle_id: str | None) -> "Observed":
         """The same vehicles minus one id (no change when the id is absent or None)."""

@@ -20,7 +20,7 @@ import numpy as np
 
 from occsim.game.ego import EgoState
 from occsim.planning._search_kernels import expand_children
-from occsim.planning.lattice import LatticeSpec, node_key
+from occsim.planning.lattice import LatticeSpec, edge_ends, node_key
 
 
 @dataclass(eq=False, slots=True)
@@ -73,7 +73,8 @@ def max_progress(v0: float, v_cap: float, a_max: float, t: float) -> float:
 
 
 def max_progress_many(v0: np.ndarray, v_cap: float, a_max: float, t: float) -> np.ndarray:
-    """``max_progress`` for an array of start speeds."""
+    """``max_progress`` for an array of start speeds (the reference of the heuristic in
+    ``_search_kernels.expand_children``)."""
     t_acc = np.minimum(np.maximum(v_cap - v0, 0.0) / a_max, t)
     return np.where(v0 >= v_cap, v_cap * t, v0 * t_acc + 0.5 * a_max * t_acc ** 2 + v_cap * (t - t_acc))
 
@@ -136,7 +137,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     def seed_plans(seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
         """(cost, index, states (n, 4), actions, edge costs) of every seed whose kinematics
         stay inside the lattice's limits, computed for all seeds at once: what each plan would
-        cost if it passed every check (no checks run here). ``expand_one``'s arithmetic."""
+        cost if it passed every check (no checks run here), with ``lattice.edge_ends``."""
         if not seqs:
             return []
         acts = np.array(seqs, dtype=np.float64).reshape(len(seqs), n_steps, 2)
@@ -146,20 +147,11 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         s, l, v, vl = (np.full(m, x) for x in (root.s, root.l, root.v_lon, root.v_lat))
         ok = np.ones(m, dtype=bool)
         for k in range(n_steps):
-            a, al = acts[:, k, 0], acts[:, k, 1]
             cap = np.array([v_cap(x) for x in s.tolist()])
-            v1 = v + a * dt
-            ds = v * dt + 0.5 * a * dt * dt
-            stop = v1 < 0
-            if stop.any():
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    ds = np.where(stop, np.where(a < 0, v * v / (-2 * a), 0.0), ds)
-                v1 = np.where(stop, 0.0, v1)
-            vl1 = vl + al * dt
-            ok &= (v1 <= cap + 1e-9) & (np.abs(vl1) <= spec.v_lat_max + 1e-9)
-            s1 = s + ds
+            s1, l, v, vl = edge_ends(s, l, v, vl, acts[:, k, 0], acts[:, k, 1], dt)
+            ok &= (v <= cap + 1e-9) & (np.abs(vl) <= spec.v_lat_max + 1e-9)
             cost[:, k] = np.maximum(cap * dt - (s1 - s), 0.0)
-            s, l, v, vl = s1, l + (vl * dt + 0.5 * al * dt * dt), v1, vl1
+            s = s1
             X[:, k] = np.column_stack((s, l, v, vl))
         cost += penalty(X[:, :, 0].ravel(), X[:, :, 1].ravel(), acts[:, :, 0].ravel(),
                         acts[:, :, 1].ravel()).reshape(m, n_steps)

@@ -32,9 +32,7 @@ class EdgeChecker:
         self.n_boxes = np.zeros(n_ticks, dtype=np.int64)
         if len(o):
             # Observed.predict's straight-line prediction, for every tick at once
-            tau = (np.arange(n_ticks) * TICK_S)[:, None]
-            x = o.x + o.speed * tau * np.cos(o.yaw)
-            y = o.y + o.speed * tau * np.sin(o.yaw)
+            x, y = o.straight_ahead((np.arange(n_ticks) * TICK_S)[:, None])
             shape = x.shape
             self.boxes[:, :len(o)] = rectangle_corners(
                 x.ravel(), y.ravel(), np.broadcast_to(o.yaw, shape).ravel(), np.broadcast_to(o.length, shape).ravel(),

@@ -50,32 +50,31 @@ def edge_actions(spec: LatticeSpec, limits: EgoLimits) -> np.ndarray:
     return np.array(acts, dtype=float)
 
 
+def edge_ends(s, l, v, vl, a_lon, a_lat, dt: float):
+    """(s, l, v_lon, v_lat) after one edge for arrays of starts and accelerations (numpy
+    broadcasting); braking to a standstill mid-step stops there for the rest of it."""
+    v1 = v + a_lon * dt
+    ds = v * dt + 0.5 * a_lon * dt * dt
+    stop = v1 < 0
+    if np.any(stop):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ds = np.where(stop, np.where(a_lon < 0, v * v / (-2 * a_lon), 0.0), ds)
+        v1 = np.where(stop, 0.0, v1)
+    return s + ds, l + (vl * dt + 0.5 * a_lat * dt * dt), v1, vl + a_lat * dt
+
+
 def expand(state: EgoState, actions: np.ndarray, dt: float, v_cap: float) -> np.ndarray:
     """States after ``dt`` for every action: (M, 5) columns s, l, v_lon, v_lat, feasible flag.
 
     The longitudinal speed may not leave [0, v_cap] within the step (a lattice edge is exact
     kinematics, so an edge that would need clipping is infeasible rather than bent), except
-    that braking to a standstill mid-step is allowed and stops there.
+    that braking to a standstill mid-step is allowed and stops there. (The search uses the
+    numba ``_search_kernels.expand_children``; this is its reference.)
     """
-    a_lon, a_lat = actions[:, 0], actions[:, 1]
-    v0 = state.v_lon
-    v1 = v0 + a_lon * dt
-    ds = v0 * dt + 0.5 * a_lon * dt * dt
-    # braking to a stop inside the step: it stands still for the rest of it (a few rows, in
-    # plain floats: this runs once per search expansion)
-    for i in np.nonzero(v1 < 0)[0].tolist():
-        a = float(a_lon[i])
-        ds[i] = v0 * v0 / (-2 * a) if a < 0 else 0.0
-        v1[i] = 0.0
-    feasible = v1 <= v_cap + 1e-9
-    vl1 = state.v_lat + a_lat * dt
-    dl = state.v_lat * dt + 0.5 * a_lat * dt * dt
     out = np.empty((len(actions), 5))
-    out[:, 0] = state.s + ds
-    out[:, 1] = state.l + dl
-    out[:, 2] = v1
-    out[:, 3] = vl1
-    out[:, 4] = feasible
+    out[:, 0], out[:, 1], out[:, 2], out[:, 3] = edge_ends(state.s, state.l, state.v_lon, state.v_lat,
+                                                           actions[:, 0], actions[:, 1], dt)
+    out[:, 4] = out[:, 2] <= v_cap + 1e-9
     return out
 
 

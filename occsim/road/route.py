@@ -43,7 +43,8 @@ class Route:
     def lane_index_at(self, s) -> np.ndarray:
         """Index into ``lane_ids`` of the route lane at path arc length ``s``."""
         # minimum/maximum: np.clip's overhead dominates on the search's short arrays
-        return np.minimum(np.maximum(np.searchsorted(self.lane_start_s, s, side="right") - 1, 0), len(self.lane_ids) - 1)
+        k = np.searchsorted(self.lane_start_s, s, side="right") - 1
+        return np.minimum(np.maximum(k, 0), len(self.lane_ids) - 1)
 
     def lane_at(self, s: float) -> tuple[str, float]:
         """(lane id, arc length along that lane) at path arc length ``s``."""

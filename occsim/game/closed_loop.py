@@ -296,6 +296,33 @@ def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | 
                          float(ego.s), float(ego.l), float(ego.v_lon), float(ego.v_lat), ctx.work))
 
 
+class PlanSafeQueries:
+    """``plan_safe`` for many ego states against the same observed vehicles (a planner's
+    search): the kernel's arguments are converted once per shadow set (``prepare``) and per
+    time rather than on every call, which is most of a call's Python cost."""
+
+    __slots__ = ("_ctx", "_observed", "_at")
+
+    def __init__(self, observed: Observed | None, ctx: GameContext):
+        self._ctx = ctx
+        self._observed = observed
+        self._at: dict[float, K.KernelObserved] = {}
+
+    @staticmethod
+    def prepare(shadows: ShadowArrays | None) -> tuple:
+        """The shadows as the kernel takes them."""
+        return _shadow_arrays(shadows)
+
+    def __call__(self, ego: EgoState, prepared: tuple) -> bool:
+        """``plan_safe(ego, shadows, observed, ctx)`` for ``prepared = prepare(shadows)``."""
+        ko = self._at.get(ego.t)
+        if ko is None:
+            ko = self._at[ego.t] = self._ctx.kernel_observed(self._observed, ego.t)
+        ctx = self._ctx
+        return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ko, *prepared, float(ego.s), float(ego.l),
+                             float(ego.v_lon), float(ego.v_lat), ctx.work))
+
+
 @dataclass(frozen=True, eq=False)
 class ClosedLoopVerdicts:
     """Per-manoeuvre verdicts of PlayClosedLoop.

@@ -8,7 +8,7 @@ from functools import partial
 
 import numpy as np
 
-from occsim.game.closed_loop import plan_safe
+from occsim.game.closed_loop import PlanSafeQueries, plan_safe
 from occsim.game.ego import EgoState
 from occsim.game.hidden import HiddenSet
 from occsim.planning.astar import Node, search
@@ -31,7 +31,7 @@ class _NodeSets:
     def __init__(self, prior: HiddenSet, children: HiddenSet | None = None):
         self.prior = prior
         self.children = children
-        self.shadows = None   # the children's pursuers for PlanSafe: their prior's shadows and the adversaries
+        self.shadows = None   # the children's pursuers for PlanSafe (prepared): their prior's shadows and the adversaries
 
 
 class HybridPlanner(ModeMachinePlanner):
@@ -52,6 +52,7 @@ class HybridPlanner(ModeMachinePlanner):
         dt = ctx.lattice.step_s
         edges = EdgeChecker(ctx, view)
         reach = AdversaryReach(view)
+        safe = PlanSafeQueries(view.obstacles, ctx.game)
 
         def adversaries_at(k: int):
             return reach.at(k * dt)
@@ -88,8 +89,8 @@ class HybridPlanner(ModeMachinePlanner):
                 # the children's prior also knows the observed vehicles' predicted bodies free
                 # (propagated and observed in one kernel call)
                 sets.children = posterior.step(dt, bodies_at(parent.k + 1))
-                sets.shadows = merge_shadows(sets.children.as_arrays(), adversaries_at(parent.k + 1))
-            if not plan_safe(child, sets.shadows, view.obstacles, ctx.game):
+                sets.shadows = safe.prepare(merge_shadows(sets.children.as_arrays(), adversaries_at(parent.k + 1)))
+            if not safe(child, sets.shadows):
                 return False, None
             return True, _NodeSets(sets.children)
 

@@ -7,7 +7,6 @@ only pay off late (pulling out past an occluder, then overtaking) are found thro
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from typing import Callable
 
@@ -15,7 +14,7 @@ import numpy as np
 
 from occsim.game.ego import EgoState
 from occsim.planning.context import PlanningContext
-from occsim.planning.lattice import LatticeSpec, expand_one
+from occsim.planning.lattice import LatticeSpec
 from occsim.planning.world import WorldView
 
 Actions = list[tuple[float, float]]
@@ -33,10 +32,20 @@ def constant_seeds(spec: LatticeSpec, previous: Actions | None = None) -> list[A
     return out
 
 
-def _advance(st: EgoState, a: float, al: float, dt: float) -> EgoState:
-    """One lattice edge (the search's own kinematics; the speed cap is the caller's concern)."""
-    s, l, v, vl, _ = expand_one(st, a, al, dt, np.inf)
-    return EgoState(s=s, l=l, v_lon=v, v_lat=vl, t=st.t + dt)
+def _lon_step(s: float, v: float, a: float, dt: float) -> tuple[float, float]:
+    """The longitudinal half of one lattice edge (``lattice.expand_one``'s arithmetic; the
+    speed cap is the caller's concern)."""
+    v1 = v + a * dt
+    ds = v * dt + 0.5 * a * dt * dt
+    if v1 < 0:
+        ds = v * v / (-2 * a) if a < 0 else 0.0
+        v1 = 0.0
+    return s + ds, v1
+
+
+def _lat_step(l: float, vl: float, a: float, dt: float) -> tuple[float, float]:
+    """The lateral half of one lattice edge (``lattice.expand_one``'s arithmetic)."""
+    return l + (vl * dt + 0.5 * a * dt * dt), vl + a * dt
 
 
 def _a_lon_towards(spec: LatticeSpec, v: float, want: float, cap: float) -> float:
@@ -64,20 +73,38 @@ def _lateral_step(l: float, v: float, target: float, spec: LatticeSpec) -> float
     return best
 
 
+# An edge's longitudinal and lateral motions are independent (a box of accelerations per
+# step), so a seed is a longitudinal profile zipped with a lateral one, each computed once.
+
+def _lon_profile(s: float, v: float, want: float, n: int, spec: LatticeSpec,
+                 v_cap: Callable[[float], float]) -> list[float]:
+    out = []
+    for _ in range(n):
+        a = _a_lon_towards(spec, v, want, v_cap(s))
+        out.append(a)
+        s, v = _lon_step(s, v, a, spec.step_s)
+    return out
+
+
+def _lat_profile(l: float, vl: float, target: float, n: int, spec: LatticeSpec) -> list[float]:
+    out = []
+    for _ in range(n):
+        a = _lateral_step(l, vl, target, spec)
+        out.append(a)
+        l, vl = _lat_step(l, vl, a, spec.step_s)
+    return out
+
+
 def lateral_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], a_lons: tuple[float, ...],
                   v_cap: Callable[[float], float]) -> list[Actions]:
     """Move to each lateral target (e.g. another lane's centre) and stay, accelerating at each
     of ``a_lons`` as far as the speed cap allows."""
+    n = spec.horizon_steps
+    lons = [_lon_profile(root.s, root.v_lon, want, n, spec, v_cap) for want in a_lons]
     out = []
     for target in targets:
-        for want in a_lons:
-            st, seq = root, []
-            for _ in range(spec.horizon_steps):
-                a = _a_lon_towards(spec, st.v_lon, want, v_cap(st.s))
-                al = _lateral_step(st.l, st.v_lat, target, spec)
-                seq.append((a, al))
-                st = _advance(st, a, al, spec.step_s)
-            out.append(seq)
+        lat = _lat_profile(root.l, root.v_lat, target, n, spec)
+        out.extend(list(zip(lon, lat)) for lon in lons)
     return out
 
 
@@ -93,21 +120,40 @@ def edge_out_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], v_ca
     if small == 0.0 or abs(root.v_lat) > 1e-6:
         return []
     dt = spec.step_s
+    n_all = spec.horizon_steps
+    pairs = [p for p in pairs if 2 * p < n_all]
+    if not pairs:
+        return []
+    longest = 2 * max(pairs)
+    # per hold: the creep's longitudinal profile and the (s, v) after each of its steps
+    creeps = {}
+    for hold in holds:
+        s, v, acc, at = root.s, root.v_lon, [], [(root.s, root.v_lon)]
+        for _ in range(longest):
+            a = _a_lon_towards(spec, v, hold, v_cap(s))
+            acc.append(a)
+            s, v = _lon_step(s, v, a, dt)
+            at.append((s, v))
+        creeps[hold] = (acc, at)
     out = []
     for target in targets:
         d = float(np.sign(target - root.l))
+        # the creep's lateral half and the (l, v_lat) after each of its steps
+        l, vl, lat_c, lat_at = root.l, root.v_lat, [], [(root.l, root.v_lat)]
+        for k in range(longest):
+            al = d * small if k % 2 == 0 else -d * small
+            lat_c.append(al)
+            l, vl = _lat_step(l, vl, al, dt)
+            lat_at.append((l, vl))
         for hold in holds:
+            acc, at = creeps[hold]
             for n in pairs:
-                if 2 * n >= spec.horizon_steps:
-                    continue
-                st, seq = root, []
-                for k in range(2 * n):
-                    a = _a_lon_towards(spec, st.v_lon, hold, v_cap(st.s))
-                    al = d * small if k % 2 == 0 else -d * small
-                    seq.append((a, al))
-                    st = _advance(st, a, al, dt)
-                rest = dataclasses.replace(spec, horizon_steps=spec.horizon_steps - 2 * n)
-                out.extend(seq + tail for tail in lateral_seeds(st, rest, [target], commit, v_cap))
+                m = 2 * n
+                (s, v), (l, vl) = at[m], lat_at[m]
+                prefix = list(zip(acc[:m], lat_c[:m]))
+                lat = _lat_profile(l, vl, target, n_all - m, spec)
+                for want in commit:
+                    out.append(prefix + list(zip(_lon_profile(s, v, want, n_all - m, spec, v_cap), lat)))
     return out
 
 

@@ -94,7 +94,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     ``seeds`` are whole action sequences tried first (e.g. constant decelerations, the
     previous plan): the cheapest that passes every check becomes the incumbent, which bounds
     the search (nodes that cannot beat it are not expanded) and is returned if the budget runs
-    out first. Without a complete plan the
+    out first. Seeds count against the check budget like any node: they stop when it is
+    spent (a replan's time stays bounded). Without a complete plan the
     deepest accepted node with the least cost is returned with ``complete=False``.
 
     Children are checked lazily: pushed with their cost, and passed to ``accept`` only when
@@ -177,14 +178,17 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     # seed that could not beat it costs no check; they share prefixes (the edge-out creeps,
     # the previous plan), so each (node, action) is checked once
     seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
-    for cost, _, states, acts, costs in sorted(seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]),
-                                               key=lambda p: (p[0], p[1])):
-        if incumbent is not None and cost >= incumbent.g:
+    order = sorted(seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]), key=lambda p: (p[0], p[1]))
+    for cost, _, states, acts, costs in order:
+        if (incumbent is not None and cost >= incumbent.g) or generated >= max_checks:
             break
         node = start
         for k, (a, c) in enumerate(zip(acts, costs)):
             key = (node, a[0], a[1])
             if key not in seen:
+                if generated >= max_checks:
+                    node = None
+                    break
                 generated += 1
                 cs, cl, cv, cvl = states[k].tolist()
                 child = EgoState(s=cs, l=cl, v_lon=cv, v_lat=cvl, t=times[k])

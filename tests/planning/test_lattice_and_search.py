@@ -91,6 +91,22 @@ def test_a_seed_plan_is_returned_when_the_search_has_no_budget():
     assert all(n.action == (4.0, 0.0) for n in res.nodes[1:])   # the cheapest constant seed
 
 
+def test_seeds_count_against_the_check_budget():
+    # every seed fails at its last step: the seeds alone would take 7 x 5 checks
+    spec = LatticeSpec(horizon_steps=5)
+    actions = edge_actions(spec, EgoLimits())
+    root = EgoState(s=0.0, l=0.0, v_lon=10.0)
+    calls = []
+
+    def accept(parent, child, a):
+        calls.append(child)
+        return parent.k + 1 < spec.horizon_steps, None
+
+    res = search(root, spec, actions, lambda s: 20.0, 4.0, accept, lambda s, l, al, at: np.zeros(len(s)),
+                 max_expansions=100000, max_checks=12, seeds=constant_seeds(spec))
+    assert len(calls) == res.generated == 12 and not res.complete
+
+
 def test_max_progress_is_an_upper_bound_of_reachable_distance():
     for v0 in (0.0, 5.0, 19.0, 20.0):
         d = max_progress(v0, 20.0, 4.0, 3.0)

@@ -68,10 +68,11 @@ def test_overtaking_baseline_stays_behind_the_truck(scenario):
 
 @pytest.mark.xfail(strict=True, reason="the hybrid pulls out and can accelerate in the oncoming lane, but "
                                        "PlanSafe fails once it is alongside the truck: a car hidden in the "
-                                       "wedge just ahead of the truck may brake, the truck may brake for it "
-                                       "(the campaign caught a version that trusted the truck's constant "
-                                       "speed), and from alongside the ego can neither get behind a truck "
-                                       "braking at d_max nor merge ahead past that car")
+                                       "wedge just ahead of the truck may brake, the truck may brake for it, "
+                                       "and from alongside the ego can neither get behind a truck braking at "
+                                       "d_max nor merge ahead past that car. Trusting the truck's constant "
+                                       "speed there (tried twice) completes the pass, and collides in the "
+                                       "stored campaign cases with a slow car ahead of the truck")
 def test_overtaking_late_oncoming_hybrid_completes():
     s = outcome("overtake_complete", "hybrid")
     assert s["overtake_completed"] is True and s["max_lateral_m"] > 3.0

@@ -385,6 +385,17 @@ def step_kernel(S, now, dt, observe, vis_off, vis_lo, vis_hi, length, cap, capd,
 
 
 @njit(cache=True)
+def observe_step_kernel(S, t, dt, a_off, a_lo, a_hi, b_off, b_lo, b_hi, length, cap, capd, src, sink,
+                        succ_off, succ, pred_off, pred, stride, a_max, l_min):
+    """``step_kernel`` twice: observe intervals a at time t, then propagate by dt and observe
+    intervals b (one call where a planner node needs both)."""
+    W = step_kernel(S, t, 0.0, True, a_off, a_lo, a_hi, length, cap, capd, src, sink,
+                    succ_off, succ, pred_off, pred, stride, a_max, l_min)
+    return step_kernel(W, t + dt, dt, True, b_off, b_lo, b_hi, length, cap, capd, src, sink,
+                       succ_off, succ, pred_off, pred, stride, a_max, l_min)
+
+
+@njit(cache=True)
 def intervals_from_mask(lane, s, mask, K):
     """Runs of visible samples -> CSR closed intervals. Samples sorted by (lane, s)."""
     n = lane.shape[0]

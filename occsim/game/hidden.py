@@ -237,6 +237,15 @@ class HiddenSet:
         """``propagate(dt)`` then ``observe(visible)`` in one kernel call."""
         return self._run(dt, visible)
 
+    def observe_then_step(self, visible: Visible, dt: float, visible_next: Visible) -> "HiddenSet":
+        """``observe(visible).step(dt, visible_next)`` in one kernel call."""
+        if dt < 0 or not np.isfinite(dt):
+            raise ValueError(f"propagation step must be finite and >= 0, got {dt}")
+        a, b = self._pack(visible), self._pack(visible_next)
+        S = _k.observe_step_kernel(self.state, self.t, float(dt), a.off, a.lo, a.hi, b.off, b.lo, b.hi,
+                                   *self.model._arrays)
+        return HiddenSet(self.model, self.t + dt, S)
+
     def emptied(self) -> "HiddenSet":
         """A set on the same lanes and ODD at the same time with no shadow at all."""
         S = np.zeros((_k.NCOL, 0))

@@ -79,16 +79,15 @@ class HybridPlanner(ModeMachinePlanner):
             if sets.children is None:
                 # the FOV up to the parent's waypoint only (Theorem 1): the child's own
                 # observation is credited when the child is expanded
+                # the children's prior also knows the observed vehicles' predicted bodies free
+                # (propagated and observed in one kernel call)
                 if parent.k == 0:
-                    posterior = sets.prior
+                    sets.children = sets.prior.step(dt, bodies_at(1))
                 else:
                     tau = parent.state.t - t0
                     cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, tau, view.obstacles,
                                                     occluders_at(parent.k, tau))
-                    posterior = sets.prior.observe(cleared)
-                # the children's prior also knows the observed vehicles' predicted bodies free
-                # (propagated and observed in one kernel call)
-                sets.children = posterior.step(dt, bodies_at(parent.k + 1))
+                    sets.children = sets.prior.observe_then_step(cleared, dt, bodies_at(parent.k + 1))
                 sets.shadows = safe.prepare(merge_shadows(sets.children.as_arrays(), adversaries_at(parent.k + 1)))
             if not safe(child, sets.shadows):
                 return False, None

@@ -239,3 +239,22 @@ def test_bad_input_fails_loudly(random_world):
     other = random_world.spec({"A": (10.0, ["B"], []), "B": (10.0, [], ["A"])})
     with pytest.raises(ValueError, match="another lane graph"):
         h.observe(VisibleIntervals.nothing(other))
+
+
+def test_observe_then_step_is_observe_then_step_exactly(random_world):
+    scenes = [builtin_scene(n, dt=0.5) for n in ("summit", "junction", "overtake")]
+    worlds = [(s.graph, s.visible, s.dt) for s in scenes]
+    for seed in range(6):
+        rng = np.random.default_rng(700 + seed)
+        g = random_world.graph(rng)
+        worlds.append((g, random_world.history(rng, g, 30, ("chaos", "drift", "mask")[seed % 3]), 0.25))
+    n = 0
+    for g, history, dt in worlds:
+        h = HiddenSet.initial(g, history[0], 0.0, ODD0)
+        for now, nxt in zip(history[1:], history[2:]):
+            fused = h.observe_then_step(now, dt, nxt)
+            two = h.observe(now).step(dt, nxt)
+            assert fused.t == two.t and np.array_equal(fused.state, two.state)
+            h = h.step(dt, now)
+            n += 1
+    assert n > 100

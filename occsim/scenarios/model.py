@@ -73,7 +73,8 @@ class ParkedSpec:
 @dataclass(frozen=True)
 class VehicleSpec:
     """A scripted, observed vehicle (e.g. the truck being overtaken), driving its lane's route
-    at constant speed.
+    at constant speed, except that it brakes rather than drive into a vehicle ahead of it
+    (SUMO's car following, at most 8 m/s^2).
 
     Attributes:
         route: edge ids it drives.

@@ -23,6 +23,9 @@ from occsim.sim.snapshot import EgoPose, Snapshot, VehicleArrays, VehicleKind
 from occsim.sim.traffic import BACKGROUND_TYPE, write_flow_file
 
 EGO_ID = "ego"
+#: SUMO speed mode of scripted vehicles: regard the safe speed, the maximum acceleration and
+#: the maximum deceleration (bits 0-2), not junction rules
+SCRIPTED_SPEED_MODE = 0b00111
 
 
 @dataclass(frozen=True)
@@ -137,7 +140,10 @@ class Harness:
             pos = self._sumo_pos(first, v.pos_m)
             ls.vehicle.add(vid, f"vehicle_route{i}", typeID=tid, departPos=str(pos),
                            departSpeed=str(v.speed_mps), departLane="0")
-            ls.vehicle.setSpeedMode(vid, 32)
+            # its set speed, but never through a vehicle ahead of it (safe speed, accel and decel
+            # bits: it brakes as SUMO's car following does, at most its type's 8 m/s^2 = d_max);
+            # junction rules stay off, so it keeps its speed through intersections
+            ls.vehicle.setSpeedMode(vid, SCRIPTED_SPEED_MODE)
             ls.vehicle.setLaneChangeMode(vid, 0)
             ls.vehicle.setSpeed(vid, v.speed_mps)
             self.kinds[vid] = VehicleKind.SCRIPTED

@@ -148,3 +148,23 @@ def test_pursuer_spawns_at_its_time_and_position():
         assert snap.others.x[p] == pytest.approx(-200 + 100 - 2.25, abs=1e-6)
         snap = h.step(EgoCommand(snap.ego.x, snap.ego.y, snap.ego.yaw, 0.0), snap)
         assert snap.others.x[snap.others.index("pursuer0")] == pytest.approx(-200 + 100 - 2.25 + 1.0, abs=1e-6)
+
+
+def test_a_scripted_vehicle_brakes_for_a_slow_vehicle_ahead_instead_of_driving_through_it():
+    # the truck (12 m/s, front at 124.25 m) closes on a hidden car crawling 40 m ahead of it
+    h, sc = _harness("overtake_complete", ['pursuer=[{route = ["E0"], lane = "E0_0", pos_m = 170.0, '
+                                           'speed_mps = 2.0, spawn_time_s = 0.0, behaviour = "constant"}]'])
+    path = h.route.path
+    with h:
+        snap = h.snapshot()
+        xy = path.position(sc.ego.start_s, 0.0)
+        gaps, speeds = [], []
+        for _ in range(150):
+            snap = h.step(EgoCommand(float(xy[0]), float(xy[1]), float(path.heading(sc.ego.start_s)), 0.0), snap)
+            o = snap.others
+            if "pursuer0" in o.ids:
+                t, p = o.ids.index("vehicle0"), o.ids.index("pursuer0")
+                gaps.append((o.x[p] - o.length[p] / 2) - (o.x[t] + o.length[t] / 2))
+                speeds.append(o.speed[t])
+    assert len(gaps) > 100 and min(gaps) > 0.0, min(gaps)
+    assert speeds[0] == pytest.approx(12.0, abs=0.5) and min(speeds) < 2.5

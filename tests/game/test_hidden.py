@@ -131,13 +131,18 @@ def frs_contains(tracked: HiddenSet, frs: HiddenSet, tol=1e-9) -> bool:
     return True
 
 
-def test_tracked_set_is_never_larger_than_the_no_observation_frs(random_world):
-    scenes = [builtin_scene(n, dt=0.5) for n in ("summit", "junction", "overtake")]
-    worlds = [(s.graph, s.visible, s.dt) for s in scenes]
-    for seed in range(15):
-        rng = np.random.default_rng(200 + seed)
+def _worlds(random_world, seeds, ticks):
+    """(graph, visibility history, dt): the three built-in scenes, then random worlds."""
+    worlds = [(s.graph, s.visible, s.dt) for s in (builtin_scene(n, dt=0.5) for n in ("summit", "junction", "overtake"))]
+    for i, seed in enumerate(seeds):
+        rng = np.random.default_rng(seed)
         g = random_world.graph(rng)
-        worlds.append((g, random_world.history(rng, g, 40, ("chaos", "drift", "mask")[seed % 3]), 0.25))
+        worlds.append((g, random_world.history(rng, g, ticks, ("chaos", "drift", "mask")[i % 3]), 0.25))
+    return worlds
+
+
+def test_tracked_set_is_never_larger_than_the_no_observation_frs(random_world):
+    worlds = _worlds(random_world, range(200, 215), 40)
     ticks, strictly_smaller, lower_speed = 0, 0, 0
     for g, history, dt in worlds:
         h = frs = HiddenSet.initial(g, history[0], 0.0, ODD0)
@@ -242,12 +247,7 @@ def test_bad_input_fails_loudly(random_world):
 
 
 def test_observe_then_step_is_observe_then_step_exactly(random_world):
-    scenes = [builtin_scene(n, dt=0.5) for n in ("summit", "junction", "overtake")]
-    worlds = [(s.graph, s.visible, s.dt) for s in scenes]
-    for seed in range(6):
-        rng = np.random.default_rng(700 + seed)
-        g = random_world.graph(rng)
-        worlds.append((g, random_world.history(rng, g, 30, ("chaos", "drift", "mask")[seed % 3]), 0.25))
+    worlds = _worlds(random_world, range(700, 706), 30)
     n = 0
     for g, history, dt in worlds:
         h = HiddenSet.initial(g, history[0], 0.0, ODD0)

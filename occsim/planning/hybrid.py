@@ -78,9 +78,8 @@ class HybridPlanner(ModeMachinePlanner):
             sets: _NodeSets = parent.payload
             if sets.children is None:
                 # the FOV up to the parent's waypoint only (Theorem 1): the child's own
-                # observation is credited when the child is expanded
-                # the children's prior also knows the observed vehicles' predicted bodies free
-                # (propagated and observed in one kernel call)
+                # observation is credited when the child is expanded; the children's prior
+                # also knows the observed vehicles' predicted bodies free (one kernel call)
                 if parent.k == 0:
                     sets.children = sets.prior.step(dt, bodies_at(1))
                 else:

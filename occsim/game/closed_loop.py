@@ -291,9 +291,12 @@ def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | 
     when one rollout escapes all of it (``DangerParams`` bound the splitting; running out of
     budget answers False). False when no manoeuvre is feasible (the ego could not even keep
     clear of the observed vehicles)."""
-    sh = _shadow_arrays(shadows)
-    return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ctx.kernel_observed(observed, ego.t), *sh,
-                         float(ego.s), float(ego.l), float(ego.v_lon), float(ego.v_lat), ctx.work))
+    return _plan_safe_call(ctx, ctx.kernel_observed(observed, ego.t), _shadow_arrays(shadows), ego)
+
+
+def _plan_safe_call(ctx: GameContext, ko: K.KernelObserved, prepared: tuple, ego: EgoState) -> bool:
+    return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ko, *prepared, float(ego.s), float(ego.l),
+                         float(ego.v_lon), float(ego.v_lat), ctx.work))
 
 
 class PlanSafeQueries:
@@ -318,9 +321,7 @@ class PlanSafeQueries:
         ko = self._at.get(ego.t)
         if ko is None:
             ko = self._at[ego.t] = self._ctx.kernel_observed(self._observed, ego.t)
-        ctx = self._ctx
-        return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ko, *prepared, float(ego.s), float(ego.l),
-                             float(ego.v_lon), float(ego.v_lat), ctx.work))
+        return _plan_safe_call(self._ctx, ko, prepared, ego)
 
 
 @dataclass(frozen=True, eq=False)

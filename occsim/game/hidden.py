@@ -208,8 +208,7 @@ class HiddenSet:
         return HiddenSet(model, float(t), S).observe(visible)
 
     def _run(self, dt: float, visible: Visible | None) -> "HiddenSet":
-        if dt < 0 or not np.isfinite(dt):
-            raise ValueError(f"propagation step must be finite and >= 0, got {dt}")
+        _check_step(dt)
         vis = self._pack(visible) if visible is not None else _NO_VIS
         now = self.t + dt
         S = _k.step_kernel(self.state, now, float(dt), visible is not None, vis.off, vis.lo, vis.hi,
@@ -239,8 +238,7 @@ class HiddenSet:
 
     def observe_then_step(self, visible: Visible, dt: float, visible_next: Visible) -> "HiddenSet":
         """``observe(visible).step(dt, visible_next)`` in one kernel call."""
-        if dt < 0 or not np.isfinite(dt):
-            raise ValueError(f"propagation step must be finite and >= 0, got {dt}")
+        _check_step(dt)
         a, b = self._pack(visible), self._pack(visible_next)
         S = _k.observe_step_kernel(self.state, self.t, float(dt), a.off, a.lo, a.hi, b.off, b.lo, b.hi,
                                    *self.model._arrays)
@@ -332,6 +330,11 @@ class HiddenSet:
             s = np.concatenate([[lo], c.s[(c.s > lo) & (c.s < hi)], [hi]])
             out.append(LineString(c.position(s)).buffer(0.5 * ln.width, cap_style="flat", join_style="mitre"))
         return out
+
+
+def _check_step(dt: float) -> None:
+    if dt < 0 or not np.isfinite(dt):
+        raise ValueError(f"propagation step must be finite and >= 0, got {dt}")
 
 
 _NO_VIS = VisibleIntervals(off=np.zeros(1, dtype=np.int64), lo=np.zeros(0), hi=np.zeros(0))

@@ -78,18 +78,30 @@ def expand(state: EgoState, actions: np.ndarray, dt: float, v_cap: float) -> np.
     return out
 
 
+def lon_step(s: float, v: float, a: float, dt: float) -> tuple[float, float]:
+    """The longitudinal half of one edge in plain floats: (s, v_lon) after ``dt``; braking to
+    a standstill mid-step stops there."""
+    v1 = v + a * dt
+    ds = v * dt + 0.5 * a * dt * dt
+    if v1 < 0:
+        ds = v * v / (-2 * a) if a < 0 else 0.0
+        v1 = 0.0
+    return s + ds, v1
+
+
+def lat_step(l: float, vl: float, a: float, dt: float) -> tuple[float, float]:
+    """The lateral half of one edge in plain floats: (l, v_lat) after ``dt`` (an edge's two
+    motions are independent)."""
+    return l + (vl * dt + 0.5 * a * dt * dt), vl + a * dt
+
+
 def expand_one(state: EgoState, a_lon: float, a_lat: float, dt: float, v_cap: float
                ) -> tuple[float, float, float, float, bool]:
     """``expand`` for one action in plain floats (the per-child path of the search, where a
     one-row numpy call costs more than the arithmetic): s, l, v_lon, v_lat, feasible."""
-    v0 = state.v_lon
-    v1 = v0 + a_lon * dt
-    ds = v0 * dt + 0.5 * a_lon * dt * dt
-    if v1 < 0:
-        ds = v0 * v0 / (-2 * a_lon) if a_lon < 0 else 0.0
-        v1 = 0.0
-    vl = state.v_lat
-    return (state.s + ds, state.l + (vl * dt + 0.5 * a_lat * dt * dt), v1, vl + a_lat * dt, v1 <= v_cap + 1e-9)
+    s1, v1 = lon_step(state.s, state.v_lon, a_lon, dt)
+    l1, vl1 = lat_step(state.l, state.v_lat, a_lat, dt)
+    return s1, l1, v1, vl1, v1 <= v_cap + 1e-9
 
 
 def rollout_edge(state: EgoState, a_lon: float, a_lat: float, dt: float, tick: float) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 
 from occsim.game.ego import EgoState
 from occsim.planning.context import PlanningContext
-from occsim.planning.lattice import LatticeSpec
+from occsim.planning.lattice import LatticeSpec, lat_step, lon_step
 from occsim.planning.world import WorldView
 
 Actions = list[tuple[float, float]]
@@ -30,22 +30,6 @@ def constant_seeds(spec: LatticeSpec, previous: Actions | None = None) -> list[A
         out.append((list(previous) + [(spec.a_lon[0], 0.0)] * n)[:n])
     out.extend([[(a, 0.0)] * n for a in sorted(spec.a_lon, reverse=True)])
     return out
-
-
-def _lon_step(s: float, v: float, a: float, dt: float) -> tuple[float, float]:
-    """The longitudinal half of one lattice edge (``lattice.expand_one``'s arithmetic; the
-    speed cap is the caller's concern)."""
-    v1 = v + a * dt
-    ds = v * dt + 0.5 * a * dt * dt
-    if v1 < 0:
-        ds = v * v / (-2 * a) if a < 0 else 0.0
-        v1 = 0.0
-    return s + ds, v1
-
-
-def _lat_step(l: float, vl: float, a: float, dt: float) -> tuple[float, float]:
-    """The lateral half of one lattice edge (``lattice.expand_one``'s arithmetic)."""
-    return l + (vl * dt + 0.5 * a * dt * dt), vl + a * dt
 
 
 def _a_lon_towards(spec: LatticeSpec, v: float, want: float, cap: float) -> float:
@@ -77,13 +61,15 @@ def _lateral_step(l: float, v: float, target: float, spec: LatticeSpec) -> float
 # step), so a seed is a longitudinal profile zipped with a lateral one, each computed once.
 
 def _lon_profile(s: float, v: float, want: float, n: int, spec: LatticeSpec,
-                 v_cap: Callable[[float], float]) -> list[float]:
-    out = []
+                 v_cap: Callable[[float], float]) -> tuple[list[float], list[tuple[float, float]]]:
+    """n accelerations towards ``want`` under the cap, and the (s, v_lon) after each."""
+    acc, at = [], []
     for _ in range(n):
         a = _a_lon_towards(spec, v, want, v_cap(s))
-        out.append(a)
-        s, v = _lon_step(s, v, a, spec.step_s)
-    return out
+        acc.append(a)
+        s, v = lon_step(s, v, a, spec.step_s)
+        at.append((s, v))
+    return acc, at
 
 
 def _lat_profile(l: float, vl: float, target: float, n: int, spec: LatticeSpec) -> list[float]:
@@ -91,7 +77,7 @@ def _lat_profile(l: float, vl: float, target: float, n: int, spec: LatticeSpec) 
     for _ in range(n):
         a = _lateral_step(l, vl, target, spec)
         out.append(a)
-        l, vl = _lat_step(l, vl, a, spec.step_s)
+        l, vl = lat_step(l, vl, a, spec.step_s)
     return out
 
 
@@ -100,7 +86,7 @@ def lateral_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], a_lon
     """Move to each lateral target (e.g. another lane's centre) and stay, accelerating at each
     of ``a_lons`` as far as the speed cap allows."""
     n = spec.horizon_steps
-    lons = [_lon_profile(root.s, root.v_lon, want, n, spec, v_cap) for want in a_lons]
+    lons = [_lon_profile(root.s, root.v_lon, want, n, spec, v_cap)[0] for want in a_lons]
     out = []
     for target in targets:
         lat = _lat_profile(root.l, root.v_lat, target, n, spec)
@@ -126,15 +112,7 @@ def edge_out_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], v_ca
         return []
     longest = 2 * max(pairs)
     # per hold: the creep's longitudinal profile and the (s, v) after each of its steps
-    creeps = {}
-    for hold in holds:
-        s, v, acc, at = root.s, root.v_lon, [], [(root.s, root.v_lon)]
-        for _ in range(longest):
-            a = _a_lon_towards(spec, v, hold, v_cap(s))
-            acc.append(a)
-            s, v = _lon_step(s, v, a, dt)
-            at.append((s, v))
-        creeps[hold] = (acc, at)
+    creeps = {hold: _lon_profile(root.s, root.v_lon, hold, longest, spec, v_cap) for hold in holds}
     out = []
     for target in targets:
         d = float(np.sign(target - root.l))
@@ -143,17 +121,17 @@ def edge_out_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], v_ca
         for k in range(longest):
             al = d * small if k % 2 == 0 else -d * small
             lat_c.append(al)
-            l, vl = _lat_step(l, vl, al, dt)
+            l, vl = lat_step(l, vl, al, dt)
             lat_at.append((l, vl))
         for hold in holds:
             acc, at = creeps[hold]
             for n in pairs:
                 m = 2 * n
-                (s, v), (l, vl) = at[m], lat_at[m]
+                (s, v), (l, vl) = at[m - 1], lat_at[m]
                 prefix = list(zip(acc[:m], lat_c[:m]))
                 lat = _lat_profile(l, vl, target, n_all - m, spec)
                 for want in commit:
-                    out.append(prefix + list(zip(_lon_profile(s, v, want, n_all - m, spec, v_cap), lat)))
+                    out.append(prefix + list(zip(_lon_profile(s, v, want, n_all - m, spec, v_cap)[0], lat)))
     return out
 
 

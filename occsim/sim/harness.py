@@ -24,7 +24,8 @@ from occsim.sim.traffic import BACKGROUND_TYPE, write_flow_file
 
 EGO_ID = "ego"
 #: SUMO speed mode of scripted vehicles: regard the safe speed, the maximum acceleration and
-#: the maximum deceleration (bits 0-2), not junction rules
+#: the maximum deceleration (bits 0-2), not junction rules (they keep their speed through
+#: intersections)
 SCRIPTED_SPEED_MODE = 0b00111
 
 
@@ -140,9 +141,8 @@ class Harness:
             pos = self._sumo_pos(first, v.pos_m)
             ls.vehicle.add(vid, f"vehicle_route{i}", typeID=tid, departPos=str(pos),
                            departSpeed=str(v.speed_mps), departLane="0")
-            # its set speed, but never through a vehicle ahead of it (safe speed, accel and decel
-            # bits: it brakes as SUMO's car following does, at most its type's 8 m/s^2 = d_max);
-            # junction rules stay off, so it keeps its speed through intersections
+            # its set speed, but never through a vehicle ahead: it brakes as SUMO's car following
+            # does, at most its type's 8 m/s^2 = d_max
             ls.vehicle.setSpeedMode(vid, SCRIPTED_SPEED_MODE)
             ls.vehicle.setLaneChangeMode(vid, 0)
             ls.vehicle.setSpeed(vid, v.speed_mps)

@@ -262,12 +262,11 @@ def poly_pose(sq, lq, px, py, ps, a, b):
     return px[k] + tx * d - ty * lq, py[k] + ty * d + tx * lq, math.atan2(ty, tx)
 
 
-@njit(cache=True)
-def _obb_of_two(x0, y0, h0, x1, y1, h1, hl, hw, margin, out):
-    """Oriented box (axis h0) covering the rectangles at two poses, grown by ``margin``:
-    out = (cx, cy, heading, half_len, half_wid)."""
-    c = math.cos(h0)
-    s = math.sin(h0)
+@njit(cache=True, inline="always")
+def _obb_of_two(x0, y0, c0, s0, x1, y1, c1, s1, hl, hw, margin, out):
+    """Oriented box (axis of pose 0) covering the rectangles at two poses (centre, cos and
+    sin of the heading), grown by ``margin``: out = (cx, cy, cos, sin, half_len, half_wid).
+    Headings come as cos/sin because the rollout loop tests each pose against many others."""
     amin = INF
     amax = -INF
     bmin = INF
@@ -275,33 +274,33 @@ def _obb_of_two(x0, y0, h0, x1, y1, h1, hl, hw, margin, out):
     for pose in range(2):
         x = x0 if pose == 0 else x1
         y = y0 if pose == 0 else y1
-        h = h0 if pose == 0 else h1
-        ch = math.cos(h)
-        sh = math.sin(h)
+        ch = c0 if pose == 0 else c1
+        sh = s0 if pose == 0 else s1
         for q in range(4):
             px = x + _SA[q] * hl * ch - _SB[q] * hw * sh - x0
             py = y + _SA[q] * hl * sh + _SB[q] * hw * ch - y0
-            pa = px * c + py * s
-            pb = -px * s + py * c
+            pa = px * c0 + py * s0
+            pb = -px * s0 + py * c0
             amin = min(amin, pa)
             amax = max(amax, pa)
             bmin = min(bmin, pb)
             bmax = max(bmax, pb)
     ca = 0.5 * (amin + amax)
     cb = 0.5 * (bmin + bmax)
-    out[0] = x0 + ca * c - cb * s
-    out[1] = y0 + ca * s + cb * c
-    out[2] = h0
-    out[3] = 0.5 * (amax - amin) + margin
-    out[4] = 0.5 * (bmax - bmin) + margin
+    out[0] = x0 + ca * c0 - cb * s0
+    out[1] = y0 + ca * s0 + cb * c0
+    out[2] = c0
+    out[3] = s0
+    out[4] = 0.5 * (amax - amin) + margin
+    out[5] = 0.5 * (bmax - bmin) + margin
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def obb_overlap(A, B):
-    """Separating-axis test of two oriented boxes (cx, cy, heading, half_len, half_wid)."""
+    """Separating-axis test of two oriented boxes (cx, cy, cos, sin, half_len, half_wid)."""
     dx = B[0] - A[0]
     dy = B[1] - A[1]
-    ca, sa, cb, sb = math.cos(A[2]), math.sin(A[2]), math.cos(B[2]), math.sin(B[2])
+    ca, sa, cb, sb = A[2], A[3], B[2], B[3]
     overlap = True
     for axis in range(4):
         if axis == 0:
@@ -312,8 +311,8 @@ def obb_overlap(A, B):
             nx, ny = cb, sb
         else:
             nx, ny = -sb, cb
-        ra = (A[3] * abs(ca * nx + sa * ny) + A[4] * abs(-sa * nx + ca * ny)
-              + B[3] * abs(cb * nx + sb * ny) + B[4] * abs(-sb * nx + cb * ny))
+        ra = (A[4] * abs(ca * nx + sa * ny) + A[5] * abs(-sa * nx + ca * ny)
+              + B[4] * abs(cb * nx + sb * ny) + B[5] * abs(-sb * nx + cb * ny))
         if abs(dx * nx + dy * ny) > ra:
             overlap = False
     return overlap
@@ -675,9 +674,13 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
                 OL[n, q] = lq
                 OK[n, q] = okq
     n_pose = 0
+    OC = np.empty((N, nq))
+    OSN = np.empty((N, nq))
     EX = np.empty(N)
     EY = np.empty(N)
     EH = np.empty(N)
+    EC = np.empty(N)
+    ESN = np.empty(N)
     ic = _cell(s0, g[G_S0], g[G_DS], n_s)
     # lateral targets: the centre of the lane the ego is in, then every own-direction lane
     targets = np.empty(8)
@@ -705,8 +708,8 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
     if nt == 0:
         targets[0] = l0
         nt = 1
-    box_a = np.empty(5)
-    box_b = np.empty(5)
+    box_a = np.empty(6)
+    box_b = np.empty(6)
     lim = math.sqrt(max(fp[P_A_TOT] ** 2 - fp[P_A_LAT] ** 2, 0.0))
     m = 0
     for it in range(nt):
@@ -855,12 +858,17 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
                     OX[n_pose, q] = x
                     OY[n_pose, q] = y
                     OH[n_pose, q] = h
+                    OC[n_pose, q] = math.cos(h)
+                    OSN[n_pose, q] = math.sin(h)
                 n_pose += 1
             for n in range(n_steps):
                 x, y, h = poly_pose(S[r, n], L[r, n], rpx, rpy, rps, 0, nr)
                 EX[n] = x
                 EY[n] = y
-                EH[n] = h + _psi(VLAT[r, n], VLON[r, n])
+                hd = h + _psi(VLAT[r, n], VLON[r, n])
+                EH[n] = hd
+                EC[n] = math.cos(hd)
+                ESN[n] = math.sin(hd)
             hit = False
             for q in range(nq):
                 follower = (olane[q] >= 0 and lane_slot[olane[q]] == slot and OK[n_om, q]
@@ -876,12 +884,12 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
                     if dc > rho + rq + de + do + 0.2:
                         continue
                     dh = abs(EH[n1] - EH[n])
-                    _obb_of_two(EX[n], EY[n], EH[n], EX[n1], EY[n1], EH[n1], hl, hw,
+                    _obb_of_two(EX[n], EY[n], EC[n], ESN[n], EX[n1], EY[n1], EC[n1], ESN[n1], hl, hw,
                                 0.05 + rho * (1 - math.cos(0.5 * dh)) + 0.125 * de * dh, box_a)
                     dh = abs(OH[n1, q] - OH[n, q])
-                    _obb_of_two(OX[n, q], OY[n, q], OH[n, q], OX[n1, q], OY[n1, q], OH[n1, q],
-                                0.5 * olen[q], 0.5 * owid[q], 0.05 + rq * (1 - math.cos(0.5 * dh)) + 0.125 * do * dh,
-                                box_b)
+                    _obb_of_two(OX[n, q], OY[n, q], OC[n, q], OSN[n, q], OX[n1, q], OY[n1, q], OC[n1, q],
+                                OSN[n1, q], 0.5 * olen[q], 0.5 * owid[q],
+                                0.05 + rq * (1 - math.cos(0.5 * dh)) + 0.125 * do * dh, box_b)
                     if obb_overlap(box_a, box_b):
                         hit = True
                         break
@@ -899,6 +907,14 @@ def rollout_occupancy_kernel(C, W, n_roll):
     """Per feasible rollout r, needed lane k and step n: the lane interval the ego may touch
     during [t_n, t_n+1] (the last index: the final, stopped pose), whether it is certainly in
     the lane throughout, and the smallest arc length it certainly covers at t_n."""
+    for r in range(n_roll):
+        occupancy_of_rollout(C, W, r)
+
+
+@njit(cache=True)
+def occupancy_of_rollout(C, W, r):
+    """``rollout_occupancy_kernel`` for rollout r alone (PlanSafe asks for it only when a box
+    test first needs it)."""
     g = C.grid
     LO = C.LO
     HI = C.HI
@@ -927,53 +943,52 @@ def rollout_occupancy_kernel(C, W, n_roll):
     n_l = int(g[G_NL])
     n_psi = int(g[G_NPSI])
     K = need.shape[0]
-    for r in range(n_roll):
+    for k in range(K):
+        WIN[r, k, 0] = 1 << 30
+        WIN[r, k, 1] = -1
+    if mi[r, 0] != ST_FEASIBLE:
+        return
+    nst = mi[r, 1]
+    for n in range(nst):
+        n1 = n + 1 if n + 1 < nst else n
+        sa = S[r, n]
+        sb = S[r, n1]
+        la = L[r, n]
+        lb = L[r, n1]
+        p0 = _psi(VLAT[r, n], VLON[r, n])
+        p1 = _psi(VLAT[r, n1], VLON[r, n1])
+        ia = _cell_clip(min(sa, sb), s0g, ds, n_s)
+        ib = _cell_clip(max(sa, sb), s0g, ds, n_s)
+        ja = _cell_clip(min(la, lb) - 0.01, l0g, dl, n_l)
+        jb = _cell_clip(max(la, lb) + 0.01, l0g, dl, n_l)
+        pa = _psi_bin(min(p0, p1), pmax, n_psi)
+        pb = _psi_bin(max(p0, p1), pmax, n_psi)
+        ip = _cell_clip(sa, s0g, ds, n_s)
+        jp = _cell_clip(la, l0g, dl, n_l)
+        pp = _psi_bin(p0, pmax, n_psi)
         for k in range(K):
-            WIN[r, k, 0] = 1 << 30
-            WIN[r, k, 1] = -1
-        if mi[r, 0] != ST_FEASIBLE:
-            continue
-        nst = mi[r, 1]
-        for n in range(nst):
-            n1 = n + 1 if n + 1 < nst else n
-            sa = S[r, n]
-            sb = S[r, n1]
-            la = L[r, n]
-            lb = L[r, n1]
-            p0 = _psi(VLAT[r, n], VLON[r, n])
-            p1 = _psi(VLAT[r, n1], VLON[r, n1])
-            ia = _cell_clip(min(sa, sb), s0g, ds, n_s)
-            ib = _cell_clip(max(sa, sb), s0g, ds, n_s)
-            ja = _cell_clip(min(la, lb) - 0.01, l0g, dl, n_l)
-            jb = _cell_clip(max(la, lb) + 0.01, l0g, dl, n_l)
-            pa = _psi_bin(min(p0, p1), pmax, n_psi)
-            pb = _psi_bin(max(p0, p1), pmax, n_psi)
-            ip = _cell_clip(sa, s0g, ds, n_s)
-            jp = _cell_clip(la, l0g, dl, n_l)
-            pp = _psi_bin(p0, pmax, n_psi)
-            for k in range(K):
-                if need[k] == 0:
-                    continue
-                if ib < i0[k] or ia >= i0[k] + nw[k]:
-                    # outside the lane's window of s-cells: untouched, skip the range query
-                    OLO[r, k, n] = INF
-                    OHI[r, k, n] = -INF
-                    OPR[r, k, n] = 0
-                    OCE[r, k, n] = INF
-                    continue
-                lo, hi, pres = step_occupancy(k, ia, ib, ja, jb, pa, pb, LO, HI, PRES, off, i0, nw)
-                OLO[r, k, n] = lo
-                OHI[r, k, n] = hi
-                OPR[r, k, n] = 1 if pres else 0
-                c = INF
-                if nw[k] > 0 and ip >= i0[k] and ip < i0[k] + nw[k]:
-                    c = CERT[off[k] + ip - i0[k], jp, pp]
-                OCE[r, k, n] = c
-                if lo <= hi:
-                    if n < WIN[r, k, 0]:
-                        WIN[r, k, 0] = n
-                    if n > WIN[r, k, 1]:
-                        WIN[r, k, 1] = n
+            if need[k] == 0:
+                continue
+            if ib < i0[k] or ia >= i0[k] + nw[k]:
+                # outside the lane's window of s-cells: untouched, skip the range query
+                OLO[r, k, n] = INF
+                OHI[r, k, n] = -INF
+                OPR[r, k, n] = 0
+                OCE[r, k, n] = INF
+                continue
+            lo, hi, pres = step_occupancy(k, ia, ib, ja, jb, pa, pb, LO, HI, PRES, off, i0, nw)
+            OLO[r, k, n] = lo
+            OHI[r, k, n] = hi
+            OPR[r, k, n] = 1 if pres else 0
+            c = INF
+            if nw[k] > 0 and ip >= i0[k] and ip < i0[k] + nw[k]:
+                c = CERT[off[k] + ip - i0[k], jp, pp]
+            OCE[r, k, n] = c
+            if lo <= hi:
+                if n < WIN[r, k, 0]:
+                    WIN[r, k, 0] = n
+                if n > WIN[r, k, 1]:
+                    WIN[r, k, 1] = n
 
 
 # ---------------------------------------------------------------- reach of a pursuer
@@ -1224,12 +1239,14 @@ def mark_needed_lanes(C, W, lanes):
 
 
 @njit(cache=True)
-def shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
-                   mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good,
+def shadow_covered(C, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+                   mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good, occ_done,
                    n_roll, k0, p_lo, p_hi, v_lo, v_hi, plen, budget, sx, sv, scap):
     """Is every pursuer state of the box escaped by some feasible rollout? Boxes no single
     rollout escapes are bisected (position or speed) down to a depth and size limit.
-    Returns (covered, remaining box budget)."""
+    Returns (covered, remaining box budget). A rollout's occupancy is computed the first time
+    a box is tested against it (``occ_done[r]``): most boxes are escaped by the rollout that
+    escaped the last one, so most rollouts never need theirs."""
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
@@ -1253,6 +1270,9 @@ def shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_
         covered = False
         last = last_good[0]
         if last >= 0 and last < n_roll and mi[last, 0] == ST_FEASIBLE:
+            if occ_done[last] == 0:
+                occupancy_of_rollout(C, W, last)
+                occ_done[last] = 1
             if not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                               mi, WIN, OLO, OHI, OPR, OCE, EP, last, k0, b0, b1, c0, c1, plen, sx, sv, scap):
                 covered = True
@@ -1260,6 +1280,9 @@ def shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_
             for r in range(n_roll):
                 if r == last or mi[r, 0] != ST_FEASIBLE:
                     continue
+                if occ_done[r] == 0:
+                    occupancy_of_rollout(C, W, r)
+                    occ_done[r] = 1
                 if not box_danger(dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                                   mi, WIN, OLO, OHI, OPR, OCE, EP, r, k0, b0, b1, c0, c1, plen, sx, sv, scap):
                     covered = True
@@ -1324,9 +1347,12 @@ def shadow_boxes(fp, lane_vmax, k, lo, hi, v_hi, open_rear, out):
 
 
 @njit(cache=True)
-def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, vlat, W):
+def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, vlat, W, eager):
     """Theorem 1 at one ego state: some feasible manoeuvre escapes every pursuer state of
-    every shadow (each state answered on its own). False when no manoeuvre is feasible."""
+    every shadow (each state answered on its own). False when no manoeuvre is feasible.
+    ``eager``: compute every rollout's occupancy up front (the reference of the on-demand
+    default; the answer is the same, since whether a box is escaped by some rollout does not
+    depend on the order the rollouts are tried in)."""
     n_roll = rollout_kernel(C, o, s, l, vlon, vlat, W)
     mi = W.mi
     feasible = False
@@ -1338,7 +1364,10 @@ def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, v
     if sh_lane.shape[0] == 0:
         return True
     mark_needed_lanes(C, W, sh_lane)
-    rollout_occupancy_kernel(C, W, n_roll)
+    occ_done = np.zeros(n_roll, dtype=np.uint8)
+    if eager:
+        rollout_occupancy_kernel(C, W, n_roll)
+        occ_done[:] = 1
     fp = C.fp
     path_lane = C.path_lane
     path_off = C.path_off
@@ -1361,8 +1390,8 @@ def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, v
         nb = shadow_boxes(fp, lane_vmax, sh_lane[i], sh_lo[i], sh_hi[i], sh_vhi[i], sh_open[i], boxes)
         for b in range(nb):
             sx, sv, scap = shield_of(o, C.lps, C.lvoff, sh_lane[i], boxes[b, 0])
-            ok, budget = shadow_covered(fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
-                                        mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good, n_roll,
+            ok, budget = shadow_covered(C, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+                                        mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good, occ_done, n_roll,
                                         sh_lane[i], boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3],
                                         fp[P_L_MIN], budget, sx, sv, scap)
             if not ok:

@@ -294,9 +294,12 @@ def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | 
     return _plan_safe_call(ctx, ctx.kernel_observed(observed, ego.t), _shadow_arrays(shadows), ego)
 
 
-def _plan_safe_call(ctx: GameContext, ko: K.KernelObserved, prepared: tuple, ego: EgoState) -> bool:
+def _plan_safe_call(ctx: GameContext, ko: K.KernelObserved, prepared: tuple, ego: EgoState,
+                    eager: bool = False) -> bool:
+    """``eager``: every rollout's occupancy computed up front (the reference of the default,
+    which computes a rollout's only when a box test needs it; same answers)."""
     return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ko, *prepared, float(ego.s), float(ego.l),
-                         float(ego.v_lon), float(ego.v_lat), ctx.work))
+                         float(ego.v_lon), float(ego.v_lat), ctx.work, bool(eager)))
 
 
 class PlanSafeQueries:

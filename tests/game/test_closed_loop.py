@@ -5,11 +5,13 @@ import pytest
 
 from _game_fixtures import (PathBank, bang_bang_strategies, context, random_strategies, shadows,
                             simulate_pursuit)
-from occsim.game.closed_loop import closed_loop_verdicts, plan_safe, play_closed_loop
+from occsim.game.closed_loop import (_plan_safe_call, _shadow_arrays, closed_loop_verdicts, plan_safe,
+                                     play_closed_loop)
 from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoState
 from occsim.game.manoeuvres import Longitudinal
 from occsim.game.observed import Observed
+from occsim.game.shadows import ShadowArrays
 
 DT_SIM = 0.04
 SWITCHES = np.array([0.3, 0.7, 1.2, 2.0, 3.0, 4.5, 6.5])
@@ -179,6 +181,34 @@ def test_plan_safe_means_each_hidden_state_is_answerable(scene, ego, rows, obs_s
         assert missed == 0
     else:
         assert missed > 0       # unsafe because some hidden state has no answer at all
+
+
+@pytest.mark.parametrize("scene", ["summit", "junction", "overtake"])
+def test_plan_safe_on_demand_occupancy_agrees_with_eager(scene):
+    """PlanSafe computes a rollout's lane occupancy only when a box is first tested against
+    it; on 500 random states and shadow sets per scene its answers equal those with every
+    rollout's occupancy computed first (both answers occur, so the comparison can fail)."""
+    ctx = context(scene)
+    rng = np.random.default_rng({"summit": 61, "junction": 62, "overtake": 63}[scene])
+    answers = []
+    for _ in range(500):
+        ego, obs, p = _sample_pair(rng, scene, ctx)
+        lanes, lo, hi, vhi, open_rear = [], [], [], [], []
+        for _ in range(int(rng.integers(1, 4))):
+            _, _, q = _sample_pair(rng, scene, ctx)
+            a = max(q.rear - rng.uniform(0, 80), 0.0)
+            lanes.append(q.lane)
+            lo.append(a)
+            hi.append(min(a + rng.uniform(3, 150), float(ctx.graph.length[q.lane])))
+            vhi.append(float(rng.uniform(0, ctx.lane_vmax[q.lane])))
+            open_rear.append(bool(rng.random() < 0.3))
+        prepared = _shadow_arrays(ShadowArrays(lane=np.array(lanes, dtype=np.int64), lo=np.array(lo),
+                                               hi=np.array(hi), v_hi=np.array(vhi), open_rear=np.array(open_rear)))
+        ko = ctx.kernel_observed(obs, ego.t)
+        lazy = _plan_safe_call(ctx, ko, prepared, ego)
+        assert lazy == _plan_safe_call(ctx, ko, prepared, ego, eager=True), (ego, lanes, lo, hi, vhi, open_rear)
+        answers.append(lazy)
+    assert 0.1 < np.mean(answers) < 0.9
 
 
 def test_plan_safe_verdicts_on_built_in_scenes():

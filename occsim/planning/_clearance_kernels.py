@@ -125,3 +125,19 @@ def edge_clear(s0, l0, v0, vl0, a_lon, a_lat, dt, tick, base_tick, pxy, ps, l_lo
             if not _separated(ego, bx):
                 return False
     return True
+
+
+@njit(cache=True)
+def lane_penalties_kernel(s, l, a_lon, a_lat, lane_start_s, lane_width, ego_half_width):
+    """``clearance.lane_penalties_reference`` (the same arithmetic in the same order, so the
+    costs are bit-identical): a search node's children cost one call instead of a dozen numpy
+    operations on a few elements each."""
+    n = s.shape[0]
+    out = np.empty(n)
+    last = lane_start_s.shape[0] - 1
+    for i in range(n):
+        k = np.searchsorted(lane_start_s, s[i], side="right") - 1
+        k = min(max(k, 0), last)
+        over = 0.3 if l[i] + ego_half_width > lane_width[k] / 2 else 0.0
+        out[i] = 0.05 * abs(a_lat[i]) + 0.02 * abs(a_lon[i]) + over + 0.05 * abs(l[i])
+    return out

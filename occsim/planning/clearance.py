@@ -75,6 +75,15 @@ def lane_penalties(ctx: PlanningContext, s: np.ndarray, l: np.ndarray, a_lon: np
                    a_lat: np.ndarray) -> np.ndarray:
     """Progress-equivalent cost [m] of edges ending at (s, l) with these accelerations: off
     the lane centre, over the centre line (on the oncoming side), lateral acceleration."""
+    f = np.ascontiguousarray
+    return K.lane_penalties_kernel(f(s, dtype=np.float64), f(l, dtype=np.float64), f(a_lon, dtype=np.float64),
+                                   f(a_lat, dtype=np.float64), ctx.route.lane_start_s, ctx.route_lane_widths,
+                                   ctx.limits.width / 2)
+
+
+def lane_penalties_reference(ctx: PlanningContext, s: np.ndarray, l: np.ndarray, a_lon: np.ndarray,
+                             a_lat: np.ndarray) -> np.ndarray:
+    """``lane_penalties`` in numpy."""
     half_lane = ctx.route_lane_widths[ctx.route.lane_index_at(s)] / 2
     over = l + ctx.limits.width / 2 > half_lane
     return 0.05 * np.abs(a_lat) + 0.02 * np.abs(a_lon) + 0.3 * over + 0.05 * np.abs(l)

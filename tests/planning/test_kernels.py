@@ -59,3 +59,40 @@ def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road(
             agree += got == ref
             blocked += not ref
     assert agree == 2000 and 200 < blocked < 1800
+
+
+def test_lane_penalty_kernel_is_bit_identical_to_its_numpy_reference_across_route_lanes():
+    """On the junction route's three lanes (approach, junction-internal, main road), at the
+    lane boundaries and between them."""
+    from occsim.game.ego import EgoLimits
+    from occsim.game.lane_graph import lanes_of_interest
+    from occsim.game.odd import ODD
+    from occsim.perception.occluders import Occluders
+    from occsim.planning.clearance import lane_penalties, lane_penalties_reference
+    from occsim.planning.context import PlanningContext
+    from occsim.road.route import build_route
+    from occsim.road.sumo_net import load_network
+    from occsim.sim.netbuild import nets_dir
+
+    net = load_network(nets_dir() / "t_junction" / "t_junction.net.xml")
+    route = build_route(net, ["S2J", "J2W"])
+    ctx = PlanningContext.build(net, route, lanes_of_interest(net, route), odd=ODD(), limits=EgoLimits(),
+                                horizon_steps=4, step_s=0.5, statics=Occluders.empty(), terrain=None,
+                                sensor_height=1.6, sensor_range=100.0)
+    assert len(route.lane_ids) == 3
+    # the built-in lanes are all 3.5 m wide: give them different widths so that a wrong lane
+    # lookup changes the costs
+    ctx.__dict__["route_lane_widths"] = np.array([3.0, 4.5, 3.5])
+    rng = np.random.default_rng(8)
+    starts = np.asarray(route.lane_start_s)
+    n_over = 0
+    for _ in range(300):
+        n = int(rng.integers(1, 40))
+        s = rng.uniform(-5.0, route.length + 5.0, n)
+        s[: n // 3] = rng.choice(starts, n // 3)   # exactly on lane boundaries
+        l = rng.uniform(-2.0, 4.0, n)
+        a_lon, a_lat = rng.uniform(-8, 4, n), rng.uniform(-3, 3, n)
+        got, ref = lane_penalties(ctx, s, l, a_lon, a_lat), lane_penalties_reference(ctx, s, l, a_lon, a_lat)
+        assert np.array_equal(got, ref)
+        n_over += int((ref - 0.05 * np.abs(a_lat) - 0.02 * np.abs(a_lon) - 0.05 * np.abs(l) > 0.1).sum())
+    assert n_over > 100   # the over-the-centre-line term occurs

@@ -85,7 +85,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
            root_payload: object = None,
            max_expansions: int = 4000, max_checks: int = 100000,
            seeds: list[list[tuple[float, float]]] | None = None,
-           tail_room: Callable[[EgoState], float] | None = None) -> SearchResult:
+           tail_room: Callable[[EgoState], float] | None = None,
+           v_cap_many: Callable[[np.ndarray], np.ndarray] | None = None) -> SearchResult:
     """Find the plan of ``spec.horizon_steps`` edges with the least cost.
 
     ``accept(parent, child_state, action)`` decides whether a child is admissible (collision
@@ -109,6 +110,9 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     ``tail_room(final_state)`` caps the progress a complete plan is credited with past the
     horizon (e.g. the room behind an observed leader); never below what a node is charged, so
     the heuristic stays admissible.
+
+    ``v_cap_many(s)``: ``v_cap`` for an array of arc lengths (the seeds' caps come from it
+    when given; it must agree with ``v_cap`` element by element).
     """
     t0 = time.perf_counter()
     dt = spec.step_s
@@ -148,7 +152,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         s, l, v, vl = (np.full(m, x) for x in (root.s, root.l, root.v_lon, root.v_lat))
         ok = np.ones(m, dtype=bool)
         for k in range(n_steps):
-            cap = np.array([v_cap(x) for x in s.tolist()])
+            cap = v_cap_many(s) if v_cap_many is not None else np.array([v_cap(x) for x in s.tolist()])
             s1, l, v, vl = edge_ends(s, l, v, vl, acts[:, k, 0], acts[:, k, 1], dt)
             ok &= (v <= cap + 1e-9) & (np.abs(vl) <= spec.v_lat_max + 1e-9)
             cost[:, k] = np.maximum(cap * dt - (s1 - s), 0.0)

@@ -148,7 +148,7 @@ class BaselinePlanner(ModeMachinePlanner):
                      partial(lane_penalties, ctx), max_expansions=self.max_expansions,
                      max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, view, self._previous_actions(view)),
-                     tail_room=leader_room(ctx, view))
+                     tail_room=leader_room(ctx, view), v_cap_many=ctx.speed_limits)
         self.last_info = res.info()
         # without a fail-safe ending a partial plan is not a baseline plan
         return Plan.from_search(res, dt) if res.complete else None

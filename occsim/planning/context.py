@@ -97,6 +97,11 @@ class PlanningContext:
         starts, values = self._limits
         return values[min(max(bisect.bisect_right(starts, s) - 1, 0), len(values) - 1)]
 
+    def speed_limits(self, s: np.ndarray) -> np.ndarray:
+        """``speed_limit`` of each arc length in ``s`` [m/s]."""
+        k = np.searchsorted(self.limit_starts, s, side="right") - 1
+        return self.limit_values[np.minimum(np.maximum(k, 0), len(self.limit_values) - 1)]
+
     def lateral_band(self, s: float) -> tuple[float, float]:
         i = int(min(max((s - self.grid_s0) / self.grid_ds, 0), len(self.l_lo) - 1))
         return float(self.l_lo[i]), float(self.l_hi[i])

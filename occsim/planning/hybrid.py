@@ -96,6 +96,6 @@ class HybridPlanner(ModeMachinePlanner):
                      partial(lane_penalties, ctx), root_payload=_NodeSets(view.hidden),
                      max_expansions=self.max_expansions, max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, view, self._previous_actions(view)),
-                     tail_room=leader_room(ctx, view))
+                     tail_room=leader_room(ctx, view), v_cap_many=ctx.speed_limits)
         self.last_info = res.info()
         return Plan.from_search(res, dt)

@@ -47,7 +47,7 @@ class NaivePlanner(Planner):
                      partial(lane_penalties, ctx), max_expansions=self.max_expansions,
                      max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, view, self._previous_actions(view)),
-                     tail_room=leader_room(ctx, edges.view))
+                     tail_room=leader_room(ctx, edges.view), v_cap_many=ctx.speed_limits)
         self.last_info = res.info()
         return Plan.from_search(res, ctx.lattice.step_s)
 

@@ -61,14 +61,13 @@ def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road(
     assert agree == 2000 and 200 < blocked < 1800
 
 
-def test_lane_penalty_kernel_is_bit_identical_to_its_numpy_reference_across_route_lanes():
-    """On the junction route's three lanes (approach, junction-internal, main road), at the
-    lane boundaries and between them."""
+def _junction_context():
+    """A planning context on the junction route: three lanes (approach, junction-internal,
+    main road)."""
     from occsim.game.ego import EgoLimits
     from occsim.game.lane_graph import lanes_of_interest
     from occsim.game.odd import ODD
     from occsim.perception.occluders import Occluders
-    from occsim.planning.clearance import lane_penalties, lane_penalties_reference
     from occsim.planning.context import PlanningContext
     from occsim.road.route import build_route
     from occsim.road.sumo_net import load_network
@@ -80,16 +79,41 @@ def test_lane_penalty_kernel_is_bit_identical_to_its_numpy_reference_across_rout
                                 horizon_steps=4, step_s=0.5, statics=Occluders.empty(), terrain=None,
                                 sensor_height=1.6, sensor_range=100.0)
     assert len(route.lane_ids) == 3
+    return ctx
+
+
+def _boundary_heavy_s(rng, ctx, n):
+    """Arc lengths along (and a little beyond) the route, a third exactly on lane starts."""
+    s = rng.uniform(-5.0, ctx.route.length + 5.0, n)
+    s[: n // 3] = rng.choice(np.asarray(ctx.route.lane_start_s), n // 3)
+    return s
+
+
+def test_vectorised_speed_limits_agree_with_the_scalar_lookup():
+    import dataclasses
+
+    ctx = _junction_context()
+    # the built-in limits are all 15 m/s: distinct ones make a wrong lookup visible
+    ctx = dataclasses.replace(ctx, limit_values=np.array([15.0, 8.0, 12.0]))
+    s = _boundary_heavy_s(np.random.default_rng(9), ctx, 3000)
+    got = ctx.speed_limits(s)
+    assert np.array_equal(got, [ctx.speed_limit(float(x)) for x in s])
+    assert set(got.tolist()) == {15.0, 8.0, 12.0}
+
+
+def test_lane_penalty_kernel_is_bit_identical_to_its_numpy_reference_across_route_lanes():
+    """On the junction route's three lanes, at the lane boundaries and between them."""
+    from occsim.planning.clearance import lane_penalties, lane_penalties_reference
+
+    ctx = _junction_context()
     # the built-in lanes are all 3.5 m wide: give them different widths so that a wrong lane
     # lookup changes the costs
     ctx.__dict__["route_lane_widths"] = np.array([3.0, 4.5, 3.5])
     rng = np.random.default_rng(8)
-    starts = np.asarray(route.lane_start_s)
     n_over = 0
     for _ in range(300):
         n = int(rng.integers(1, 40))
-        s = rng.uniform(-5.0, route.length + 5.0, n)
-        s[: n // 3] = rng.choice(starts, n // 3)   # exactly on lane boundaries
+        s = _boundary_heavy_s(rng, ctx, n)
         l = rng.uniform(-2.0, 4.0, n)
         a_lon, a_lat = rng.uniform(-8, 4, n), rng.uniform(-3, 3, n)
         got, ref = lane_penalties(ctx, s, l, a_lon, a_lat), lane_penalties_reference(ctx, s, l, a_lon, a_lat)

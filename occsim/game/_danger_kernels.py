@@ -34,7 +34,8 @@ CONTEXT_FIELDS = (
     "LO", "HI", "PRES", "CERT", "off", "i0", "nw",
     "path_lane", "path_off", "path_n", "path_vcap", "lane_path0")
 WORK_FIELDS = (
-    "S", "L", "VLON", "VLAT", "mi", "mf",
+    "S", "L", "VLON", "VLAT", "mi", "mf", "RF", "RI", "TG", "TGO", "TGH",
+    "OS", "OL", "OK", "OX", "OY", "OH", "OC", "OSN",
     "OCC_LO", "OCC_HI", "OCC_PRES", "OCC_CERT", "WIN", "need", "STK", "EP", "last_good")
 KernelArrays = namedtuple("KernelArrays", CONTEXT_FIELDS)
 WorkArrays = namedtuple("WorkArrays", WORK_FIELDS)
@@ -71,6 +72,7 @@ ST_COLLISION = 2
 ST_NO_OMEGA = 3
 ST_HEADING = 4
 ST_DUPLICATE = 5
+ST_PENDING = -1   # not rolled out yet (rollout_prepare)
 
 
 # ---------------------------------------------------------------- geometry helpers
@@ -608,64 +610,50 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
     accel index, lateral flag, omega slot); W.mf[m] = (a_eff, l_target, delay, T_lat, v_floor).
     Returns the number of rollouts.
     """
+    m = rollout_prepare(C, o, s0, l0, vlon0, vlat0, W)
+    for r in range(m):
+        rollout_one(C, o, W, r)
+    return m
+
+
+@njit(cache=True)
+def rollout_prepare(C, o, s0, l0, vlon0, vlat0, W):
+    """What every rollout from this ego state shares, into W: the lateral targets (the centre
+    of the lane the ego is in, then every own-direction lane) and the observed vehicles' route
+    coordinates at every step. Every rollout is left pending (``rollout_one`` computes it, so
+    PlanSafe can roll out only the manoeuvres it tries). Returns the number of rollouts."""
     fp = C.fp
     g = C.grid
-    acc = C.acc
-    acc_floor = C.acc_floor
-    rpx = C.rpx
-    rpy = C.rpy
-    rps = C.rps
     n_band = C.n_band
     band_c = C.band_c
     band_h = C.band_h
     band_own = C.band_own
-    road_lo = C.road_lo
-    road_hi = C.road_hi
-    om_valid = C.om_valid
-    om_run = C.om_run
-    om_slot = C.om_slot
-    lpx = C.lpx
-    lpy = C.lpy
-    lps = C.lps
-    lvoff = C.lvoff
-    lane_slot = C.lane_slot
     mp_s = C.mp_s
     mp_l = C.mp_l
     mp_ok = C.mp_ok
     mp_off = C.mp_off
-    S = W.S
-    L = W.L
-    VLON = W.VLON
-    VLAT = W.VLAT
-    MI = W.mi
-    MF = W.mf
     olane = o.lane
     os_ = o.s
     ov = o.v
-    olen = o.length
-    owid = o.width
-    odt = o.dt
     dt = fp[P_DT]
-    H = int(fp[P_HORIZON])
-    vcap = fp[P_V_CAP]
-    eps = fp[P_VLAT_EPS]
-    hl = fp[P_HL]
-    hw = fp[P_HW]
-    rho = math.sqrt(hl * hl + hw * hw)
-    n_s = int(g[G_NS])
-    n_l = int(g[G_NL])
-    N = S.shape[1]
+    N = W.S.shape[1]
     nq = olane.shape[0]
-    nr = rps.shape[0]
+    if W.OS.shape[1] < nq:
+        # the pose tables grow to the most observed vehicles seen (reused across calls)
+        W.OS = np.zeros((N, nq))
+        W.OL = np.zeros((N, nq))
+        W.OK = np.zeros((N, nq), dtype=np.bool_)
+        W.OX = np.zeros((N, nq))
+        W.OY = np.zeros((N, nq))
+        W.OH = np.zeros((N, nq))
+        W.OC = np.zeros((N, nq))
+        W.OSN = np.zeros((N, nq))
+    OS = W.OS
+    OL = W.OL
+    OK = W.OK
     # observed vehicles: route coordinates at every step, once per call (poses on demand)
-    OX = np.empty((N, nq))
-    OY = np.empty((N, nq))
-    OH = np.empty((N, nq))
-    OS = np.zeros((N, nq))
-    OL = np.zeros((N, nq))
-    OK = np.zeros((N, nq), dtype=np.bool_)
     for n in range(N):
-        tau = n * dt + odt
+        tau = n * dt + o.dt
         for q in range(nq):
             k = olane[q]
             if k >= 0:
@@ -673,19 +661,17 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
                 OS[n, q] = sq
                 OL[n, q] = lq
                 OK[n, q] = okq
-    n_pose = 0
-    OC = np.empty((N, nq))
-    OSN = np.empty((N, nq))
-    EX = np.empty(N)
-    EY = np.empty(N)
-    EH = np.empty(N)
-    EC = np.empty(N)
-    ESN = np.empty(N)
-    ic = _cell(s0, g[G_S0], g[G_DS], n_s)
-    # lateral targets: the centre of the lane the ego is in, then every own-direction lane
-    targets = np.empty(8)
-    own_t = np.zeros(8, dtype=np.bool_)
-    half_t = np.ones(8)
+            else:
+                OS[n, q] = 0.0
+                OL[n, q] = 0.0
+                OK[n, q] = False
+    ic = _cell(s0, g[G_S0], g[G_DS], int(g[G_NS]))
+    targets = W.TG
+    own_t = W.TGO
+    half_t = W.TGH
+    for q in range(targets.shape[0]):
+        own_t[q] = False
+        half_t[q] = 1.0
     nt = 0
     if ic >= 0:
         for b in range(n_band[ic]):
@@ -708,196 +694,272 @@ def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
     if nt == 0:
         targets[0] = l0
         nt = 1
+    m = nt * C.acc.shape[0]
+    W.RF[0] = s0
+    W.RF[1] = l0
+    W.RF[2] = vlon0
+    W.RF[3] = vlat0
+    W.RI[0] = ic
+    W.RI[1] = 0   # observed poses computed so far (steps)
+    for r in range(m):
+        W.mi[r, 0] = ST_PENDING
+    return m
+
+
+@njit(cache=True)
+def rollout_one(C, o, W, r):
+    """Roll out manoeuvre r (lateral target r // n_acc, acceleration r % n_acc) after
+    ``rollout_prepare``. A manoeuvre already in Ω at its start is a duplicate of an earlier
+    such manoeuvre already rolled out, if any (the same 'brake now in the lane' trajectory)."""
+    fp = C.fp
+    g = C.grid
+    acc = C.acc
+    acc_floor = C.acc_floor
+    rpx = C.rpx
+    rpy = C.rpy
+    rps = C.rps
+    road_lo = C.road_lo
+    road_hi = C.road_hi
+    om_valid = C.om_valid
+    om_run = C.om_run
+    om_slot = C.om_slot
+    lpx = C.lpx
+    lpy = C.lpy
+    lps = C.lps
+    lvoff = C.lvoff
+    lane_slot = C.lane_slot
+    S = W.S
+    L = W.L
+    VLON = W.VLON
+    VLAT = W.VLAT
+    MI = W.mi
+    MF = W.mf
+    OS = W.OS
+    OL = W.OL
+    OK = W.OK
+    OX = W.OX
+    OY = W.OY
+    OH = W.OH
+    OC = W.OC
+    OSN = W.OSN
+    olane = o.lane
+    os_ = o.s
+    ov = o.v
+    olen = o.length
+    owid = o.width
+    odt = o.dt
+    dt = fp[P_DT]
+    H = int(fp[P_HORIZON])
+    vcap = fp[P_V_CAP]
+    eps = fp[P_VLAT_EPS]
+    hl = fp[P_HL]
+    hw = fp[P_HW]
+    rho = math.sqrt(hl * hl + hw * hw)
+    n_s = int(g[G_NS])
+    n_l = int(g[G_NL])
+    N = S.shape[1]
+    nq = olane.shape[0]
+    nr = rps.shape[0]
+    s0 = W.RF[0]
+    l0 = W.RF[1]
+    vlon0 = W.RF[2]
+    vlat0 = W.RF[3]
+    ic = W.RI[0]
+    it = r // acc.shape[0]
+    ia = r % acc.shape[0]
+    lt = W.TG[it]
+    own = W.TGO[it]
+    half = W.TGH[it]
+    lim = math.sqrt(max(fp[P_A_TOT] ** 2 - fp[P_A_LAT] ** 2, 0.0))
+    lateral = abs(lt - l0) > 1e-3 or abs(vlat0) > eps
+    a_eff = acc[ia]
+    if lateral:
+        a_eff = min(max(a_eff, -lim), lim)
+    a_eff = min(max(a_eff, fp[P_A_MIN]), fp[P_A_MAX])
+    MI[r, 0] = ST_FEASIBLE
+    MI[r, 1] = 0
+    MI[r, 2] = -1
+    MI[r, 3] = ia
+    MI[r, 4] = 1 if lateral else 0
+    MI[r, 5] = -1
+    # a floor (merge braking) only applies while moving sideways
+    vf = acc_floor[ia] if lateral else 0.0
+    MF[r, 0] = a_eff
+    MF[r, 1] = lt
+    MF[r, 2] = 0.0
+    MF[r, 3] = 0.0
+    MF[r, 4] = vf
+    if ic < 0:
+        MI[r, 0] = ST_OFF_ROAD
+        return
+    if not own:
+        MI[r, 0] = ST_NO_OMEGA  # a lane of the wrong direction never holds Omega
+        return
+    delay = 0.0
+    T = 0.0
+    # a lateral speed below eps is taken as zero so that the move may wait
+    v_lat_start = vlat0 if abs(vlat0) > eps else 0.0
+    if lateral:
+        for _ in range(6):
+            T = _lat_duration(fp, s0, vlon0, a_eff, vf, l0, v_lat_start, lt, delay)
+            if T < 0.0 or abs(vlat0) > eps:
+                break
+            # heading bound of this move: peak lateral speed 1.5|d|/T over the slowest speed
+            _, va = lon_floor(s0, vlon0, a_eff, vcap, vf, delay)
+            _, vb = lon_floor(s0, vlon0, a_eff, vcap, vf, delay + T)
+            tpk = min(fp[P_TAN_PSI], 1.5 * abs(lt - l0) / T / max(min(va, vb), 1e-3))
+            dn = _delay_needed(fp, OS, OL, OK, olen, owid, s0, vlon0, a_eff, vf, l0, lt, T, half, tpk)
+            dn = math.ceil(dn / dt - 1e-9) * dt
+            if dn <= delay + 1e-9:
+                break
+            delay = dn
+        if T < 0.0:
+            MI[r, 0] = ST_HEADING
+            return
+        MF[r, 2] = delay
+        MF[r, 3] = T
+    # the manoeuvre until Omega
+    n_om = -1
+    status = ST_FEASIBLE
+    slot = -1
+    for n in range(H + 1):
+        t = n * dt
+        s, v = lon_floor(s0, vlon0, a_eff, vcap, vf, t)
+        if lateral:
+            l, vl = lat_hermite(l0, v_lat_start, lt, delay, T, t)
+        else:
+            l = l0
+            vl = 0.0
+        S[r, n] = s
+        L[r, n] = l
+        VLON[r, n] = v
+        VLAT[r, n] = vl
+        if abs(vl) > fp[P_TAN_PSI] * v + 1e-9:
+            status = ST_HEADING
+            MI[r, 1] = n + 1
+            break
+        i = _cell(s, g[G_S0], g[G_DS], n_s)
+        j = _cell(l, g[G_L0], g[G_DL], n_l)
+        psi = _psi(vl, v)
+        hlat = hl * abs(math.sin(psi)) + hw * math.cos(psi)
+        if (i < 0 or j < 0 or l - hlat < road_lo[i] - fp[P_ROAD_TOL]
+                or l + hlat > road_hi[i] + fp[P_ROAD_TOL]):
+            status = ST_OFF_ROAD
+            MI[r, 1] = n + 1
+            break
+        if abs(vl) <= eps:
+            sl = _omega_core(s, l, v, vl, fp, g, om_valid, om_run, om_slot, lane_slot,
+                             olane, olen, ov, OS, OK, n)
+            if sl >= 0:
+                n_om = n
+                slot = sl
+                break
+    if status != ST_FEASIBLE:
+        MI[r, 0] = status
+        return
+    if n_om < 0:
+        MI[r, 0] = ST_NO_OMEGA
+        MI[r, 1] = H + 1
+        return
+    if n_om == 0:
+        dup = False
+        for q in range(r):
+            if MI[q, 0] == ST_FEASIBLE and MI[q, 2] == 0:
+                dup = True
+        if dup:
+            # already in Omega: every profile is 'brake now in the lane'
+            for q in range(r):
+                if MI[q, 0] == ST_FEASIBLE and MI[q, 2] == 0:
+                    MI[r, 1] = MI[q, 1]
+                    for n in range(MI[q, 1]):
+                        S[r, n] = S[q, n]
+                        L[r, n] = L[q, n]
+                        VLON[r, n] = VLON[q, n]
+                        VLAT[r, n] = VLAT[q, n]
+                    break
+            MI[r, 0] = ST_DUPLICATE
+            MI[r, 2] = 0
+            MI[r, 5] = slot
+            return
+    # the Omega policy: brake to a stop in the lane
+    s_om = S[r, n_om]
+    v_om = VLON[r, n_om]
+    n = n_om
+    while VLON[r, n] > 0.0 and n + 1 < N:
+        s, v = lon_const(s_om, v_om, fp[P_A_MIN], vcap, (n + 1 - n_om) * dt)
+        n += 1
+        S[r, n] = s
+        L[r, n] = L[r, n_om]
+        VLON[r, n] = v
+        VLAT[r, n] = 0.0
+    n_steps = n + 1
+    MI[r, 1] = n_steps
+    MI[r, 2] = n_om
+    MI[r, 5] = slot
+    # collision with the observed vehicles' constant-speed predictions
+    if nq == 0:
+        return
+    EX = np.empty(N)
+    EY = np.empty(N)
+    EH = np.empty(N)
+    EC = np.empty(N)
+    ESN = np.empty(N)
     box_a = np.empty(6)
     box_b = np.empty(6)
-    lim = math.sqrt(max(fp[P_A_TOT] ** 2 - fp[P_A_LAT] ** 2, 0.0))
-    m = 0
-    for it in range(nt):
-        lt = targets[it]
-        for ia in range(acc.shape[0]):
-            r = m
-            m += 1
-            lateral = abs(lt - l0) > 1e-3 or abs(vlat0) > eps
-            a_eff = acc[ia]
-            if lateral:
-                a_eff = min(max(a_eff, -lim), lim)
-            a_eff = min(max(a_eff, fp[P_A_MIN]), fp[P_A_MAX])
-            MI[r, 0] = ST_FEASIBLE
-            MI[r, 1] = 0
-            MI[r, 2] = -1
-            MI[r, 3] = ia
-            MI[r, 4] = 1 if lateral else 0
-            MI[r, 5] = -1
-            # a floor (merge braking) only applies while moving sideways
-            vf = acc_floor[ia] if lateral else 0.0
-            MF[r, 0] = a_eff
-            MF[r, 1] = lt
-            MF[r, 2] = 0.0
-            MF[r, 3] = 0.0
-            MF[r, 4] = vf
-            if ic < 0:
-                MI[r, 0] = ST_OFF_ROAD
+    n_pose = W.RI[1]
+    while n_pose < n_steps:
+        tau = n_pose * dt + odt
+        for q in range(nq):
+            k = olane[q]
+            if k >= 0:
+                x, y, h = poly_pose(os_[q] + ov[q] * tau, 0.0, lpx, lpy, lps, lvoff[k], lvoff[k + 1])
+            else:
+                x = o.x[q] + ov[q] * tau * math.cos(o.yaw[q])
+                y = o.y[q] + ov[q] * tau * math.sin(o.yaw[q])
+                h = o.yaw[q]
+            OX[n_pose, q] = x
+            OY[n_pose, q] = y
+            OH[n_pose, q] = h
+            OC[n_pose, q] = math.cos(h)
+            OSN[n_pose, q] = math.sin(h)
+        n_pose += 1
+    W.RI[1] = n_pose
+    for n in range(n_steps):
+        x, y, h = poly_pose(S[r, n], L[r, n], rpx, rpy, rps, 0, nr)
+        EX[n] = x
+        EY[n] = y
+        hd = h + _psi(VLAT[r, n], VLON[r, n])
+        EH[n] = hd
+        EC[n] = math.cos(hd)
+        ESN[n] = math.sin(hd)
+    hit = False
+    for q in range(nq):
+        follower = (olane[q] >= 0 and lane_slot[olane[q]] == slot and OK[n_om, q]
+                    and OS[n_om, q] < s_om)
+        rq = math.sqrt(0.25 * olen[q] ** 2 + 0.25 * owid[q] ** 2)
+        for n in range(max(n_steps - 1, 1)):
+            if follower and n >= n_om:
+                break
+            n1 = min(n + 1, n_steps - 1)
+            de = math.hypot(EX[n1] - EX[n], EY[n1] - EY[n])
+            do = math.hypot(OX[n1, q] - OX[n, q], OY[n1, q] - OY[n, q])
+            dc = math.hypot(EX[n] - OX[n, q], EY[n] - OY[n, q])
+            if dc > rho + rq + de + do + 0.2:
                 continue
-            if not own_t[it]:
-                MI[r, 0] = ST_NO_OMEGA  # a lane of the wrong direction never holds Omega
-                continue
-            delay = 0.0
-            T = 0.0
-            # a lateral speed below eps is taken as zero so that the move may wait
-            v_lat_start = vlat0 if abs(vlat0) > eps else 0.0
-            if lateral:
-                for _ in range(6):
-                    T = _lat_duration(fp, s0, vlon0, a_eff, vf, l0, v_lat_start, lt, delay)
-                    if T < 0.0 or abs(vlat0) > eps:
-                        break
-                    # heading bound of this move: peak lateral speed 1.5|d|/T over the slowest speed
-                    _, va = lon_floor(s0, vlon0, a_eff, vcap, vf, delay)
-                    _, vb = lon_floor(s0, vlon0, a_eff, vcap, vf, delay + T)
-                    tpk = min(fp[P_TAN_PSI], 1.5 * abs(lt - l0) / T / max(min(va, vb), 1e-3))
-                    dn = _delay_needed(fp, OS, OL, OK, olen, owid, s0, vlon0, a_eff, vf, l0, lt, T, half_t[it], tpk)
-                    dn = math.ceil(dn / dt - 1e-9) * dt
-                    if dn <= delay + 1e-9:
-                        break
-                    delay = dn
-                if T < 0.0:
-                    MI[r, 0] = ST_HEADING
-                    continue
-                MF[r, 2] = delay
-                MF[r, 3] = T
-            # the manoeuvre until Omega
-            n_om = -1
-            status = ST_FEASIBLE
-            slot = -1
-            for n in range(H + 1):
-                t = n * dt
-                s, v = lon_floor(s0, vlon0, a_eff, vcap, vf, t)
-                if lateral:
-                    l, vl = lat_hermite(l0, v_lat_start, lt, delay, T, t)
-                else:
-                    l = l0
-                    vl = 0.0
-                S[r, n] = s
-                L[r, n] = l
-                VLON[r, n] = v
-                VLAT[r, n] = vl
-                if abs(vl) > fp[P_TAN_PSI] * v + 1e-9:
-                    status = ST_HEADING
-                    MI[r, 1] = n + 1
-                    break
-                i = _cell(s, g[G_S0], g[G_DS], n_s)
-                j = _cell(l, g[G_L0], g[G_DL], n_l)
-                psi = _psi(vl, v)
-                hlat = hl * abs(math.sin(psi)) + hw * math.cos(psi)
-                if (i < 0 or j < 0 or l - hlat < road_lo[i] - fp[P_ROAD_TOL]
-                        or l + hlat > road_hi[i] + fp[P_ROAD_TOL]):
-                    status = ST_OFF_ROAD
-                    MI[r, 1] = n + 1
-                    break
-                if abs(vl) <= eps:
-                    sl = _omega_core(s, l, v, vl, fp, g, om_valid, om_run, om_slot, lane_slot,
-                                     olane, olen, ov, OS, OK, n)
-                    if sl >= 0:
-                        n_om = n
-                        slot = sl
-                        break
-            if status != ST_FEASIBLE:
-                MI[r, 0] = status
-                continue
-            if n_om < 0:
-                MI[r, 0] = ST_NO_OMEGA
-                MI[r, 1] = H + 1
-                continue
-            if n_om == 0:
-                dup = False
-                for q in range(r):
-                    if MI[q, 0] == ST_FEASIBLE and MI[q, 2] == 0:
-                        dup = True
-                if dup:
-                    # already in Omega: every profile is 'brake now in the lane'
-                    for q in range(r):
-                        if MI[q, 0] == ST_FEASIBLE and MI[q, 2] == 0:
-                            MI[r, 1] = MI[q, 1]
-                            for n in range(MI[q, 1]):
-                                S[r, n] = S[q, n]
-                                L[r, n] = L[q, n]
-                                VLON[r, n] = VLON[q, n]
-                                VLAT[r, n] = VLAT[q, n]
-                            break
-                    MI[r, 0] = ST_DUPLICATE
-                    MI[r, 2] = 0
-                    MI[r, 5] = slot
-                    continue
-            # the Omega policy: brake to a stop in the lane
-            s_om = S[r, n_om]
-            v_om = VLON[r, n_om]
-            n = n_om
-            while VLON[r, n] > 0.0 and n + 1 < N:
-                s, v = lon_const(s_om, v_om, fp[P_A_MIN], vcap, (n + 1 - n_om) * dt)
-                n += 1
-                S[r, n] = s
-                L[r, n] = L[r, n_om]
-                VLON[r, n] = v
-                VLAT[r, n] = 0.0
-            n_steps = n + 1
-            MI[r, 1] = n_steps
-            MI[r, 2] = n_om
-            MI[r, 5] = slot
-            # collision with the observed vehicles' constant-speed predictions
-            if nq == 0:
-                continue
-            while n_pose < n_steps:
-                tau = n_pose * dt + odt
-                for q in range(nq):
-                    k = olane[q]
-                    if k >= 0:
-                        x, y, h = poly_pose(os_[q] + ov[q] * tau, 0.0, lpx, lpy, lps, lvoff[k], lvoff[k + 1])
-                    else:
-                        x = o.x[q] + ov[q] * tau * math.cos(o.yaw[q])
-                        y = o.y[q] + ov[q] * tau * math.sin(o.yaw[q])
-                        h = o.yaw[q]
-                    OX[n_pose, q] = x
-                    OY[n_pose, q] = y
-                    OH[n_pose, q] = h
-                    OC[n_pose, q] = math.cos(h)
-                    OSN[n_pose, q] = math.sin(h)
-                n_pose += 1
-            for n in range(n_steps):
-                x, y, h = poly_pose(S[r, n], L[r, n], rpx, rpy, rps, 0, nr)
-                EX[n] = x
-                EY[n] = y
-                hd = h + _psi(VLAT[r, n], VLON[r, n])
-                EH[n] = hd
-                EC[n] = math.cos(hd)
-                ESN[n] = math.sin(hd)
-            hit = False
-            for q in range(nq):
-                follower = (olane[q] >= 0 and lane_slot[olane[q]] == slot and OK[n_om, q]
-                            and OS[n_om, q] < s_om)
-                rq = math.sqrt(0.25 * olen[q] ** 2 + 0.25 * owid[q] ** 2)
-                for n in range(max(n_steps - 1, 1)):
-                    if follower and n >= n_om:
-                        break
-                    n1 = min(n + 1, n_steps - 1)
-                    de = math.hypot(EX[n1] - EX[n], EY[n1] - EY[n])
-                    do = math.hypot(OX[n1, q] - OX[n, q], OY[n1, q] - OY[n, q])
-                    dc = math.hypot(EX[n] - OX[n, q], EY[n] - OY[n, q])
-                    if dc > rho + rq + de + do + 0.2:
-                        continue
-                    dh = abs(EH[n1] - EH[n])
-                    _obb_of_two(EX[n], EY[n], EC[n], ESN[n], EX[n1], EY[n1], EC[n1], ESN[n1], hl, hw,
-                                0.05 + rho * (1 - math.cos(0.5 * dh)) + 0.125 * de * dh, box_a)
-                    dh = abs(OH[n1, q] - OH[n, q])
-                    _obb_of_two(OX[n, q], OY[n, q], OC[n, q], OSN[n, q], OX[n1, q], OY[n1, q], OC[n1, q],
-                                OSN[n1, q], 0.5 * olen[q], 0.5 * owid[q],
-                                0.05 + rq * (1 - math.cos(0.5 * dh)) + 0.125 * do * dh, box_b)
-                    if obb_overlap(box_a, box_b):
-                        hit = True
-                        break
-                if hit:
-                    break
-            if hit:
-                MI[r, 0] = ST_COLLISION
-    return m
+            dh = abs(EH[n1] - EH[n])
+            _obb_of_two(EX[n], EY[n], EC[n], ESN[n], EX[n1], EY[n1], EC[n1], ESN[n1], hl, hw,
+                        0.05 + rho * (1 - math.cos(0.5 * dh)) + 0.125 * de * dh, box_a)
+            dh = abs(OH[n1, q] - OH[n, q])
+            _obb_of_two(OX[n, q], OY[n, q], OC[n, q], OSN[n, q], OX[n1, q], OY[n1, q], OC[n1, q],
+                        OSN[n1, q], 0.5 * olen[q], 0.5 * owid[q],
+                        0.05 + rq * (1 - math.cos(0.5 * dh)) + 0.125 * do * dh, box_b)
+            if obb_overlap(box_a, box_b):
+                hit = True
+                break
+        if hit:
+            break
+    if hit:
+        MI[r, 0] = ST_COLLISION
 
 
 # ---------------------------------------------------------------- occupancy of the rollouts
@@ -1239,14 +1301,14 @@ def mark_needed_lanes(C, W, lanes):
 
 
 @njit(cache=True)
-def shadow_covered(C, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+def shadow_covered(C, o, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                    mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good, occ_done,
                    n_roll, k0, p_lo, p_hi, v_lo, v_hi, plen, budget, sx, sv, scap):
     """Is every pursuer state of the box escaped by some feasible rollout? Boxes no single
     rollout escapes are bisected (position or speed) down to a depth and size limit.
-    Returns (covered, remaining box budget). A rollout's occupancy is computed the first time
-    a box is tested against it (``occ_done[r]``): most boxes are escaped by the rollout that
-    escaped the last one, so most rollouts never need theirs."""
+    Returns (covered, remaining box budget). A manoeuvre is rolled out (if pending) and its
+    occupancy computed (``occ_done[r]``) the first time a box is tested against it: most boxes
+    are escaped by the rollout that escaped the last one, so most manoeuvres are never needed."""
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
@@ -1269,6 +1331,8 @@ def shadow_covered(C, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0,
             return False, budget
         covered = False
         last = last_good[0]
+        if last >= 0 and last < n_roll and mi[last, 0] == ST_PENDING:
+            rollout_one(C, o, W, last)
         if last >= 0 and last < n_roll and mi[last, 0] == ST_FEASIBLE:
             if occ_done[last] == 0:
                 occupancy_of_rollout(C, W, last)
@@ -1278,7 +1342,11 @@ def shadow_covered(C, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0,
                 covered = True
         if not covered:
             for r in range(n_roll):
-                if r == last or mi[r, 0] != ST_FEASIBLE:
+                if r == last:
+                    continue
+                if mi[r, 0] == ST_PENDING:
+                    rollout_one(C, o, W, r)
+                if mi[r, 0] != ST_FEASIBLE:
                     continue
                 if occ_done[r] == 0:
                     occupancy_of_rollout(C, W, r)
@@ -1350,15 +1418,30 @@ def shadow_boxes(fp, lane_vmax, k, lo, hi, v_hi, open_rear, out):
 def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, vlat, W, eager):
     """Theorem 1 at one ego state: some feasible manoeuvre escapes every pursuer state of
     every shadow (each state answered on its own). False when no manoeuvre is feasible.
-    ``eager``: compute every rollout's occupancy up front (the reference of the on-demand
-    default; the answer is the same, since whether a box is escaped by some rollout does not
-    depend on the order the rollouts are tried in)."""
-    n_roll = rollout_kernel(C, o, s, l, vlon, vlat, W)
+    ``eager``: roll out every manoeuvre and compute its occupancy up front (the reference of
+    the on-demand default, which rolls out a manoeuvre and computes its occupancy only when a
+    test first needs it; the answer is the same, since whether a box is escaped by some
+    rollout does not depend on the order the rollouts are tried in, and a manoeuvre that the
+    eager family marks a duplicate has the trajectory of the one it duplicates)."""
+    if eager:
+        n_roll = rollout_kernel(C, o, s, l, vlon, vlat, W)
+    else:
+        n_roll = rollout_prepare(C, o, s, l, vlon, vlat, W)
     mi = W.mi
+    # is any manoeuvre feasible? The one that escaped the last box tested first: it is the
+    # first a box will be tested against, so on demand it often is the only one rolled out
     feasible = False
-    for r in range(n_roll):
-        if mi[r, 0] == ST_FEASIBLE:
-            feasible = True
+    last = W.last_good[0]
+    if last >= 0 and last < n_roll:
+        if mi[last, 0] == ST_PENDING:
+            rollout_one(C, o, W, last)
+        feasible = mi[last, 0] == ST_FEASIBLE
+    r = 0
+    while not feasible and r < n_roll:
+        if mi[r, 0] == ST_PENDING:
+            rollout_one(C, o, W, r)
+        feasible = mi[r, 0] == ST_FEASIBLE
+        r += 1
     if not feasible:
         return False
     if sh_lane.shape[0] == 0:
@@ -1390,7 +1473,7 @@ def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, v
         nb = shadow_boxes(fp, lane_vmax, sh_lane[i], sh_lo[i], sh_hi[i], sh_vhi[i], sh_open[i], boxes)
         for b in range(nb):
             sx, sv, scap = shield_of(o, C.lps, C.lvoff, sh_lane[i], boxes[b, 0])
-            ok, budget = shadow_covered(C, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+            ok, budget = shadow_covered(C, o, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                                         mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good, occ_done, n_roll,
                                         sh_lane[i], boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3],
                                         fp[P_L_MIN], budget, sx, sv, scap)

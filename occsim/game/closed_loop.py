@@ -142,6 +142,10 @@ class GameContext:
         work = K.WorkArrays(
             S=np.zeros((n_m, n_t)), L=np.zeros((n_m, n_t)), VLON=np.zeros((n_m, n_t)), VLAT=np.zeros((n_m, n_t)),
             mi=np.zeros((n_m, 6), dtype=np.int64), mf=np.zeros((n_m, 5)),
+            RF=np.zeros(4), RI=np.zeros(2, dtype=np.int64), TG=np.zeros(8), TGO=np.zeros(8, dtype=np.bool_),
+            TGH=np.ones(8), OS=np.zeros((n_t, 0)), OL=np.zeros((n_t, 0)), OK=np.zeros((n_t, 0), dtype=np.bool_),
+            OX=np.zeros((n_t, 0)), OY=np.zeros((n_t, 0)), OH=np.zeros((n_t, 0)), OC=np.zeros((n_t, 0)),
+            OSN=np.zeros((n_t, 0)),
             OCC_LO=np.zeros((n_m, nk, n_t)), OCC_HI=np.zeros((n_m, nk, n_t)),
             OCC_PRES=np.zeros((n_m, nk, n_t), dtype=np.uint8), OCC_CERT=np.zeros((n_m, nk, n_t)),
             WIN=np.zeros((n_m, nk, 2), dtype=np.int64), need=np.zeros(nk, dtype=np.uint8),

@@ -84,14 +84,17 @@ def harness_overhead_ratio(quick: bool) -> dict:
 def planner_figures(quick: bool) -> dict:
     """Hybrid replanning time per built-in (median, p95, max over replanning ticks), nodes
     expanded per second, and the real-time factor of whole episodes (simulated seconds per
-    wall second, SUMO + perception + planning), after a warm-up run that pays the compiles."""
+    wall second, SUMO + perception + planning), after a warm-up run of the same episode that
+    pays the compiles."""
     from occsim.experiments.episode import run_episode
     from occsim.scenarios.loader import load_scenario
 
     out: dict = {}
     for key, name in SCENARIOS.items():
         overrides = ["duration_s=8"] if quick else []
-        run_episode(load_scenario(name, ["duration_s=1"]), PlannerKind.HYBRID)  # warm caches
+        # the warm-up is the measured episode itself, so that every kernel it calls (the
+        # closed-loop ones too, which a short run may never reach) is compiled before timing
+        run_episode(load_scenario(name, overrides), PlannerKind.HYBRID)
         res = run_episode(load_scenario(name, overrides), PlannerKind.HYBRID)
         s, tr = res.summary, res.trace
         rp = tr[tr["replanned"]]

@@ -1303,12 +1303,14 @@ def mark_needed_lanes(C, W, lanes):
 @njit(cache=True)
 def shadow_covered(C, o, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                    mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good, occ_done,
-                   n_roll, k0, p_lo, p_hi, v_lo, v_hi, plen, budget, sx, sv, scap):
+                   n_roll, k0, p_lo, p_hi, v_lo, v_hi, plen, budget, sx, sv, scap, corners):
     """Is every pursuer state of the box escaped by some feasible rollout? Boxes no single
     rollout escapes are bisected (position or speed) down to a depth and size limit.
     Returns (covered, remaining box budget). A manoeuvre is rolled out (if pending) and its
     occupancy computed (``occ_done[r]``) the first time a box is tested against it: most boxes
-    are escaped by the rollout that escaped the last one, so most manoeuvres are never needed."""
+    are escaped by the rollout that escaped the last one, so most manoeuvres are never needed.
+    ``corners``: answer False at once when a corner state of the whole box is escaped by no
+    rollout (the bisection could only end in False then)."""
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
@@ -1358,6 +1360,22 @@ def shadow_covered(C, o, W, fp, path_lane, path_off, path_n, path_vcap, lane_pat
                     break
         if covered:
             continue
+        if corners and depth == 0:
+            # before bisecting the whole box: if one of its corner states is escaped by no
+            # rollout, neither is any part of the box holding it (a box is dangerous when any
+            # state inside is), so the bisection could only end in False; answer it now
+            for q in range(4):
+                pc = b0 if q < 2 else b1
+                vc = c0 if q % 2 == 0 else c1
+                escaped = False
+                for r in range(n_roll):
+                    if mi[r, 0] == ST_FEASIBLE and not box_danger(
+                            dt, a, d, delay, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
+                            mi, WIN, OLO, OHI, OPR, OCE, EP, r, k0, pc, pc, vc, vc, plen, sx, sv, scap):
+                        escaped = True
+                        break
+                if not escaped:
+                    return False, budget
         dp = b1 - b0
         dv = c1 - c0
         if depth >= fp[P_MAX_DEPTH] or (dp <= fp[P_MIN_DP] and dv <= fp[P_MIN_DV]):
@@ -1415,15 +1433,17 @@ def shadow_boxes(fp, lane_vmax, k, lo, hi, v_hi, open_rear, out):
 
 
 @njit(cache=True)
-def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, vlat, W, eager):
+def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, vlat, W, reference):
     """Theorem 1 at one ego state: some feasible manoeuvre escapes every pursuer state of
     every shadow (each state answered on its own). False when no manoeuvre is feasible.
-    ``eager``: roll out every manoeuvre and compute its occupancy up front (the reference of
-    the on-demand default, which rolls out a manoeuvre and computes its occupancy only when a
-    test first needs it; the answer is the same, since whether a box is escaped by some
-    rollout does not depend on the order the rollouts are tried in, and a manoeuvre that the
-    eager family marks a duplicate has the trajectory of the one it duplicates)."""
-    if eager:
+    ``reference``: the plain algorithm, which the default must answer exactly like (agreement
+    test): every manoeuvre rolled out and its occupancy computed up front, and every box
+    bisected until escaped or at the size limit. The default rolls out a manoeuvre and
+    computes its occupancy only when a test first needs it (whether a box is escaped by some
+    rollout does not depend on the order they are tried in, and a manoeuvre the full family
+    marks a duplicate has the trajectory of the one it duplicates), and answers False as
+    soon as a box's corner state is escaped by no rollout (``shadow_covered``)."""
+    if reference:
         n_roll = rollout_kernel(C, o, s, l, vlon, vlat, W)
     else:
         n_roll = rollout_prepare(C, o, s, l, vlon, vlat, W)
@@ -1448,7 +1468,7 @@ def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, v
         return True
     mark_needed_lanes(C, W, sh_lane)
     occ_done = np.zeros(n_roll, dtype=np.uint8)
-    if eager:
+    if reference:
         rollout_occupancy_kernel(C, W, n_roll)
         occ_done[:] = 1
     fp = C.fp
@@ -1476,7 +1496,7 @@ def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, v
             ok, budget = shadow_covered(C, o, W, fp, path_lane, path_off, path_n, path_vcap, lane_path0, lane_slot,
                                         mi, WIN, OLO, OHI, OPR, OCE, EP, stk, last_good, occ_done, n_roll,
                                         sh_lane[i], boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3],
-                                        fp[P_L_MIN], budget, sx, sv, scap)
+                                        fp[P_L_MIN], budget, sx, sv, scap, not reference)
             if not ok:
                 return False
     return True

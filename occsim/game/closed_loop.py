@@ -299,11 +299,11 @@ def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | 
 
 
 def _plan_safe_call(ctx: GameContext, ko: K.KernelObserved, prepared: tuple, ego: EgoState,
-                    eager: bool = False) -> bool:
-    """``eager``: every rollout's occupancy computed up front (the reference of the default,
-    which computes a rollout's only when a box test needs it; same answers)."""
+                    reference: bool = False) -> bool:
+    """``reference``: the kernel's plain algorithm, which the default answers exactly like
+    while doing less work (``_danger_kernels.plan_safe_kernel``)."""
     return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ko, *prepared, float(ego.s), float(ego.l),
-                         float(ego.v_lon), float(ego.v_lat), ctx.work, bool(eager)))
+                         float(ego.v_lon), float(ego.v_lat), ctx.work, bool(reference)))
 
 
 class PlanSafeQueries:

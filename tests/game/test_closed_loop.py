@@ -184,10 +184,12 @@ def test_plan_safe_means_each_hidden_state_is_answerable(scene, ego, rows, obs_s
 
 
 @pytest.mark.parametrize("scene", ["summit", "junction", "overtake"])
-def test_plan_safe_on_demand_occupancy_agrees_with_eager(scene):
-    """PlanSafe computes a rollout's lane occupancy only when a box is first tested against
-    it; on 500 random states and shadow sets per scene its answers equal those with every
-    rollout's occupancy computed first (both answers occur, so the comparison can fail)."""
+def test_plan_safe_answers_exactly_like_its_plain_algorithm(scene):
+    """PlanSafe rolls out a manoeuvre and computes its occupancy only when a box is first
+    tested against it, and answers False as soon as a corner of a box has no escape; on 500
+    random states and shadow sets per scene its answers equal those of the plain algorithm
+    (everything computed up front, every box bisected). Both answers occur, so the comparison
+    can fail."""
     ctx = context(scene)
     rng = np.random.default_rng({"summit": 61, "junction": 62, "overtake": 63}[scene])
     answers = []
@@ -206,7 +208,7 @@ def test_plan_safe_on_demand_occupancy_agrees_with_eager(scene):
                                                hi=np.array(hi), v_hi=np.array(vhi), open_rear=np.array(open_rear)))
         ko = ctx.kernel_observed(obs, ego.t)
         lazy = _plan_safe_call(ctx, ko, prepared, ego)
-        assert lazy == _plan_safe_call(ctx, ko, prepared, ego, eager=True), (ego, lanes, lo, hi, vhi, open_rear)
+        assert lazy == _plan_safe_call(ctx, ko, prepared, ego, reference=True), (ego, lanes, lo, hi, vhi, open_rear)
         answers.append(lazy)
     assert 0.1 < np.mean(answers) < 0.9
 

@@ -962,6 +962,14 @@ def rollout_one(C, o, W, r):
         MI[r, 0] = ST_COLLISION
 
 
+@njit(cache=True, inline="always")
+def rollout_status(C, o, W, r):
+    """Status of manoeuvre r after ``rollout_prepare``, rolling it out first if pending."""
+    if W.mi[r, 0] == ST_PENDING:
+        rollout_one(C, o, W, r)
+    return W.mi[r, 0]
+
+
 # ---------------------------------------------------------------- occupancy of the rollouts
 
 @njit(cache=True)
@@ -1333,9 +1341,7 @@ def shadow_covered(C, o, W, fp, path_lane, path_off, path_n, path_vcap, lane_pat
             return False, budget
         covered = False
         last = last_good[0]
-        if last >= 0 and last < n_roll and mi[last, 0] == ST_PENDING:
-            rollout_one(C, o, W, last)
-        if last >= 0 and last < n_roll and mi[last, 0] == ST_FEASIBLE:
+        if last >= 0 and last < n_roll and rollout_status(C, o, W, last) == ST_FEASIBLE:
             if occ_done[last] == 0:
                 occupancy_of_rollout(C, W, last)
                 occ_done[last] = 1
@@ -1344,11 +1350,7 @@ def shadow_covered(C, o, W, fp, path_lane, path_off, path_n, path_vcap, lane_pat
                 covered = True
         if not covered:
             for r in range(n_roll):
-                if r == last:
-                    continue
-                if mi[r, 0] == ST_PENDING:
-                    rollout_one(C, o, W, r)
-                if mi[r, 0] != ST_FEASIBLE:
+                if r == last or rollout_status(C, o, W, r) != ST_FEASIBLE:
                     continue
                 if occ_done[r] == 0:
                     occupancy_of_rollout(C, W, r)
@@ -1453,14 +1455,10 @@ def plan_safe_kernel(C, o, sh_lane, sh_lo, sh_hi, sh_vhi, sh_open, s, l, vlon, v
     feasible = False
     last = W.last_good[0]
     if last >= 0 and last < n_roll:
-        if mi[last, 0] == ST_PENDING:
-            rollout_one(C, o, W, last)
-        feasible = mi[last, 0] == ST_FEASIBLE
+        feasible = rollout_status(C, o, W, last) == ST_FEASIBLE
     r = 0
     while not feasible and r < n_roll:
-        if mi[r, 0] == ST_PENDING:
-            rollout_one(C, o, W, r)
-        feasible = mi[r, 0] == ST_FEASIBLE
+        feasible = rollout_status(C, o, W, r) == ST_FEASIBLE
         r += 1
     if not feasible:
         return False

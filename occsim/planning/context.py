@@ -98,9 +98,8 @@ class PlanningContext:
         return values[min(max(bisect.bisect_right(starts, s) - 1, 0), len(values) - 1)]
 
     def speed_limits(self, s: np.ndarray) -> np.ndarray:
-        """``speed_limit`` of each arc length in ``s`` [m/s]."""
-        k = np.searchsorted(self.limit_starts, s, side="right") - 1
-        return self.limit_values[np.minimum(np.maximum(k, 0), len(self.limit_values) - 1)]
+        """``speed_limit`` of each arc length in ``s`` [m/s] (the limits are per route lane)."""
+        return self.limit_values[self.route.lane_index_at(s)]
 
     def lateral_band(self, s: float) -> tuple[float, float]:
         i = int(min(max((s - self.grid_s0) / self.grid_ds, 0), len(self.l_lo) - 1))

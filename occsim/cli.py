@@ -11,8 +11,8 @@ from occsim.errors import OccsimInputError
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from occsim.experiments.episode import run_episode
-    from occsim.experiments.outputs import write_summary, write_trace
+    from occsim.episode.loop import run_episode
+    from occsim.batch.outputs import write_summary, write_trace
     from occsim.planning.registry import parse_kind
     from occsim.scenarios.loader import load_scenario
 
@@ -41,7 +41,7 @@ def _cmd_nets(args: argparse.Namespace) -> int:
 
 
 def _runner_factory(args: argparse.Namespace):
-    from occsim.experiments.batch import make_runner
+    from occsim.batch.runner import make_runner
 
     if args.workers is not None and args.workers < 1:
         raise OccsimInputError(f"--workers must be >= 1, got {args.workers}")
@@ -49,8 +49,8 @@ def _runner_factory(args: argparse.Namespace):
 
 
 def _cmd_batch(args: argparse.Namespace) -> int:
-    from occsim.experiments.batch import RUNS_TABLE, run_batch
-    from occsim.experiments.grid import load_experiment
+    from occsim.batch.runner import RUNS_TABLE, run_batch
+    from occsim.batch.grid import load_experiment
 
     experiment = load_experiment(args.experiment)  # the whole grid is validated before any run
     runner = _runner_factory(args)()
@@ -68,8 +68,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
 def _cmd_report(args: argparse.Namespace) -> int:
     import pandas as pd
 
-    from occsim.experiments.batch import RUNS_TABLE, TRACES
-    from occsim.experiments.report import SUMMARY_CSV, SUMMARY_MD, write_report
+    from occsim.batch.runner import RUNS_TABLE, TRACES
+    from occsim.reporting.report import SUMMARY_CSV, SUMMARY_MD, write_report
 
     folder = Path(args.dir)
     table = folder / RUNS_TABLE
@@ -82,7 +82,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
     print(md, end="")
     print(f"-> {folder / SUMMARY_MD}, {folder / SUMMARY_CSV}")
     if args.figures:
-        from occsim.experiments.figures import sweep_figures, velocity_figures
+        from occsim.reporting.figures import sweep_figures, velocity_figures
 
         paths = velocity_figures(runs, folder / TRACES, folder / "figures") + sweep_figures(runs, folder / "figures")
         for path in paths:
@@ -91,7 +91,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
-    from occsim.experiments.paper import DEFAULT_OUT, PAPER_TOML, SWEEP_TOML, run_paper
+    from occsim.reporting.paper import DEFAULT_OUT, PAPER_TOML, SWEEP_TOML, run_paper
 
     result = run_paper(_runner_factory(args)(), Path(args.out) if args.out else DEFAULT_OUT,
                        Path(args.experiment) if args.experiment else PAPER_TOML,
@@ -116,7 +116,7 @@ def _add_runner_options(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from occsim.experiments.bench import collect, format_table, write_json
+    from occsim.bench.suite import collect, format_table, write_json
 
     figures = collect(quick=args.quick, progress=lambda msg: print(msg, file=sys.stderr))
     print(format_table(figures))
@@ -127,9 +127,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
-    from occsim.experiments.campaign import CAMPAIGN_TOML, DEFAULT_OUT, report_lines, run_with_search, \
+    from occsim.campaign.campaign import CAMPAIGN_TOML, DEFAULT_OUT, report_lines, run_with_search, \
         safe_planner_collided
-    from occsim.experiments.campaign_config import load_campaign, parse_planners, select
+    from occsim.campaign.config import load_campaign, parse_planners, select
 
     names = [n for item in args.scenarios for n in item.split(",") if n] if args.scenarios is not None else None
     planners = parse_planners([p for p in args.planners.split(",") if p], "--planners") if args.planners else None

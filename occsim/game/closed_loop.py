@@ -15,13 +15,13 @@ import numpy as np
 from occsim.game import _danger_kernels as K
 from occsim.game.danger import DangerParams, Pursuer
 from occsim.game.ego import EgoLimits, EgoState
-from occsim.game.lane_graph import LaneGraph, lanes_of_interest
+from occsim.road.lane_graph import LaneGraph, lanes_of_interest
 from occsim.game.manoeuvres import LONGITUDINALS, Manoeuvre, ManoeuvreParams, Rollouts, rollouts_from_work
 from occsim.game.observed import Observed
 from occsim.game.occupancy import OccupancyTables, RouteGrid, build_occupancy_tables
-from occsim.game.odd import ODD
+from occsim.odd import ODD
 from occsim.game.safe_set import MAX_BANDS, CrossSection, SafeSetTable, lane_slots
-from occsim.game.shadows import ShadowArrays
+from occsim.hidden.shadows import ShadowArrays
 from occsim.road.lanes import RoadNetwork
 from occsim.road.route import Route
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from occsim.game.lane_graph import LaneGraph
+from occsim.road.lane_graph import LaneGraph
 
 
 @dataclass(frozen=True, eq=False)

@@ -34,7 +34,7 @@ import numpy as np
 
 from occsim.game import _danger_kernels as K
 from occsim.game.ego import EgoLimits
-from occsim.game.lane_graph import LaneGraph
+from occsim.road.lane_graph import LaneGraph
 from occsim.road.route import Route
 
 

@@ -24,9 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from occsim.game.ego import EgoLimits, EgoState
-from occsim.game.lane_graph import LaneGraph
+from occsim.road.lane_graph import LaneGraph
 from occsim.game.occupancy import RouteGrid, cell_inflation
-from occsim.game.odd import ODD
+from occsim.odd import ODD
 from occsim.road.lanes import RoadNetwork
 from occsim.road.route import Route
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from occsim.game.ego import EgoState
-from occsim.game.shadows import ShadowArrays
+from occsim.hidden.shadows import ShadowArrays
 from occsim.planning import _frs_kernels as K
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds

@@ -10,10 +10,10 @@ import numpy as np
 
 from occsim.game.closed_loop import GameContext
 from occsim.game.ego import EgoLimits
-from occsim.game.hidden import VisibleIntervals
-from occsim.game.lane_graph import LaneGraph
+from occsim.hidden.hidden_set import VisibleIntervals
+from occsim.road.lane_graph import LaneGraph
 from occsim.game.observed import Observed
-from occsim.game.odd import ODD
+from occsim.odd import ODD
 from occsim.perception.occluders import Occluders
 from occsim.perception.terrain import Terrain
 from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility

@@ -10,7 +10,7 @@ import numpy as np
 
 from occsim.game.closed_loop import PlanSafeQueries, plan_safe
 from occsim.game.ego import EgoState
-from occsim.game.hidden import HiddenSet
+from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import PlannerKind

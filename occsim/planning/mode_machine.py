@@ -13,7 +13,7 @@ from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoState
 from occsim.game.manoeuvres import Manoeuvre
 from occsim.game.safe_set import inv_safe_state
-from occsim.game.shadows import ShadowArrays
+from occsim.hidden.shadows import ShadowArrays
 from occsim.planning.base import Decision, Mode, Observation, Planner
 from occsim.planning.context import PlanningContext
 from occsim.planning.plan import Plan, follow, remaining_actions

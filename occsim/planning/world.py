@@ -10,10 +10,10 @@ import numpy as np
 
 from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoState
-from occsim.game.hidden import HiddenSet, VisibleIntervals
-from occsim.game.lane_graph import LaneGraph
+from occsim.hidden.hidden_set import HiddenSet, VisibleIntervals
+from occsim.road.lane_graph import LaneGraph
 from occsim.game.observed import Observed
-from occsim.game.shadows import ShadowArrays
+from occsim.hidden.shadows import ShadowArrays
 
 
 @dataclass(frozen=True, eq=False)

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from occsim.errors import OccsimInputError
-from occsim.game.odd import ODD
+from occsim.odd import ODD
 from occsim.scenarios.model import (Behaviour, EgoSpec, FlowSpec, ParkedSpec, PlannerSpec,
                                     PursuerSpec, Scenario, SensorSpec, VehicleSpec)
 from occsim.scenarios import catalogue

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 
-from occsim.game.odd import ODD
+from occsim.odd import ODD
 
 
 class Behaviour(str, Enum):

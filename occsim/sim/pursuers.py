@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from occsim.game.odd import ODD
+from occsim.odd import ODD
 from occsim.scenarios.model import Behaviour, PursuerSpec
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from occsim.game.closed_loop import GameContext
 from occsim.game.ego import EgoLimits, EgoState
-from occsim.game.shadows import ShadowArrays
+from occsim.hidden.shadows import ShadowArrays
 from occsim.road.route import build_route
 from occsim.road.sumo_net import load_network
 

@@ -11,7 +11,7 @@ from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoState
 from occsim.game.manoeuvres import Longitudinal
 from occsim.game.observed import Observed
-from occsim.game.shadows import ShadowArrays
+from occsim.hidden.shadows import ShadowArrays
 
 DT_SIM = 0.04
 SWITCHES = np.array([0.3, 0.7, 1.2, 2.0, 3.0, 4.5, 6.5])
@@ -250,7 +250,7 @@ def test_play_closed_loop_escapes_and_prefers_progress():
 
 
 def test_bench_reports_plansafe_time():
-    from occsim.game.bench_danger import bench
+    from occsim.bench.danger import bench
 
     out = bench(quick=True)
     assert set(out) >= {"plansafe_us_per_call"}

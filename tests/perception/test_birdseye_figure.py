@@ -7,7 +7,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from shapely.geometry import Point
 
-from occsim.experiments.birdseye import draw_birdseye, lane_ribbon
+from occsim.reporting.birdseye import draw_birdseye, lane_ribbon
 from occsim.perception.fov import fov_polygon
 from occsim.perception.occluders import Occluders, vehicle_corners
 from occsim.perception.sumo_polys import read_polygons

@@ -24,7 +24,7 @@ def test_clearance_kernel_agrees_with_the_separating_axis_reference():
 
 def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road():
     from occsim.game.ego import EgoLimits, EgoState
-    from occsim.game.hidden import HiddenSet, VisibleIntervals
+    from occsim.hidden.hidden_set import HiddenSet, VisibleIntervals
     from occsim.game.observed import Observed
     from occsim.perception.occluders import Occluders
     from occsim.planning.clearance import EdgeChecker
@@ -32,8 +32,8 @@ def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road(
     from occsim.planning.world import WorldView
     from occsim.road.route import build_route
     from occsim.road.sumo_net import load_network
-    from occsim.game.lane_graph import lanes_of_interest
-    from occsim.game.odd import ODD
+    from occsim.road.lane_graph import lanes_of_interest
+    from occsim.odd import ODD
     from occsim.sim.netbuild import nets_dir
 
     net = load_network(nets_dir() / "overtake" / "overtake.net.xml")
@@ -65,8 +65,8 @@ def _junction_context():
     """A planning context on the junction route: three lanes (approach, junction-internal,
     main road)."""
     from occsim.game.ego import EgoLimits
-    from occsim.game.lane_graph import lanes_of_interest
-    from occsim.game.odd import ODD
+    from occsim.road.lane_graph import lanes_of_interest
+    from occsim.odd import ODD
     from occsim.perception.occluders import Occluders
     from occsim.planning.context import PlanningContext
     from occsim.road.route import build_route

@@ -8,7 +8,7 @@ from functools import lru_cache
 
 import pytest
 
-from occsim.experiments.episode import run_episode
+from occsim.episode.loop import run_episode
 from occsim.planning.base import PlannerKind
 from occsim.scenarios.loader import load_scenario
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from occsim.experiments.episode import _contacts
+from occsim.episode.loop import _contacts
 from occsim.road.route import build_route
 from occsim.scenarios.loader import load_scenario
 from occsim.scenarios.network_check import cached_network

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from occsim.experiments.episode import run_episode
-from occsim.game.hidden_queries import admissible_fronts, contains_vehicle, draw_state
-from occsim.game.shadows import ShadowArrays
+from occsim.episode.loop import run_episode
+from occsim.hidden.queries import admissible_fronts, contains_vehicle, draw_state
+from occsim.hidden.shadows import ShadowArrays
 from occsim.planning.base import PlannerKind
 from occsim.scenarios.loader import load_scenario
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from occsim.game.odd import ODD
+from occsim.odd import ODD
 from occsim.scenarios.model import Behaviour, PursuerSpec
 from occsim.sim.pursuers import FollowerView, next_speed
 

@@ -1,0 +1,189 @@
+"""``occsim paper``: the paper reproduction — batch, summary table, findings, figures,
+animations and a generated README in ``results/paper/``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from occsim.batch.runner import TRACES, BatchResult, run_batch, scene_path, trace_path
+from occsim.reporting.figures import PLANNER_ORDER, sweep_figures, velocity_figures
+from occsim.reporting.findings import findings_frame
+from occsim.batch.grid import Experiment, load_experiment
+from occsim.batch.outputs import atomic_write_bytes
+from occsim.reporting.report import markdown_view, to_markdown, write_report
+
+REPO = Path(__file__).resolve().parents[2]
+PAPER_TOML = REPO / "experiments" / "paper.toml"
+SWEEP_TOML = REPO / "experiments" / "density_sweep.toml"
+DEFAULT_OUT = Path("results") / "paper"
+FIGURES = "figures"
+
+
+@dataclass(frozen=True, eq=False)
+class PaperResult:
+    """Attributes:
+        out_dir: the output folder.
+        batches: the main batch and (if run) the sweep batch.
+        summary: grouped summary of the main batch.
+        findings: the paper's qualitative findings with their status.
+        figures: every image written (PNG and GIF), relative to ``out_dir``.
+    """
+
+    out_dir: Path
+    batches: tuple[BatchResult, ...]
+    summary: pd.DataFrame
+    findings: pd.DataFrame
+    figures: tuple[Path, ...]
+
+
+def animate_run(experiment: Experiment, out_dir: Path, run_id: str, path: Path) -> Path:
+    """Draw a run from its kept trace and scene (no simulation: the worker recorded them)."""
+    from occsim.reporting.animation import animate, building_polygons
+    from occsim.batch.grid import load_scenario_values
+    from occsim.scenarios.network_check import cached_network
+
+    spec = next(r for r in experiment.runs if r.run_id == run_id)
+    sc = load_scenario_values(spec.scenario_path, spec.overrides)
+    trace = pd.read_parquet(trace_path(out_dir, run_id))
+    scene = pd.read_parquet(scene_path(out_dir, run_id))
+    return animate(trace, scene, cached_network(sc.net_file), path, building_polygons(sc.additional_files),
+                   title=f"{spec.scenario} / {spec.planner.value}", ego_size=(sc.ego.length_m, sc.ego.width_m),
+                   sensor_range_m=sc.sensor.range_m)
+
+
+def animations(experiment: Experiment, runs: pd.DataFrame, out_dir: Path) -> list[Path]:
+    """One GIF per scenario in ``animate`` and per planner with a kept scene (hybrid and
+    baseline when they ran, otherwise naive)."""
+    paths = []
+    ok = runs[runs["status"] == "ok"].set_index("run_id")
+    for scenario in experiment.animate:
+        kept = {r.planner.value: r.run_id for r in experiment.runs
+                if r.scenario == scenario and r.keep_scene and r.run_id in ok.index
+                and scene_path(out_dir, r.run_id).exists()}
+        chosen = [p for p in ("hybrid", "baseline") if p in kept] or [p for p in ("naive",) if p in kept]
+        for planner in chosen:
+            paths.append(animate_run(experiment, out_dir, kept[planner],
+                                     out_dir / FIGURES / f"episode_{scenario}_{planner}.gif"))
+    return paths
+
+
+#: bird's-eye snapshots with the hidden set and danger zone (paper Fig. 8): scenario, planner,
+#: times [s]; drawn when the experiment runs that pair
+SNAPSHOTS = (("junction_pass", "hybrid", (3.0, 4.5, 5.5)), ("junction_yield", "hybrid", (3.0, 4.0, 6.0)))
+
+
+def snapshots(experiment: Experiment, out_dir: Path) -> list[Path]:
+    """Draw ``SNAPSHOTS`` for the pairs the experiment ran (first seed). The hidden set and
+    the danger zone are not in the traces, so each is simulated once more, in this process
+    (the batch's workers are closed by now)."""
+    from occsim.batch.grid import load_scenario_values
+    from occsim.reporting.snapshots import snapshot_figure
+
+    paths = []
+    for scenario, planner, times in SNAPSHOTS:
+        spec = next((r for r in experiment.runs if r.scenario == scenario and r.planner.value == planner), None)
+        if spec is None:
+            continue
+        sc = load_scenario_values(spec.scenario_path, spec.overrides)
+        paths.append(snapshot_figure(sc, spec.planner, times, out_dir / FIGURES / f"snapshot_{scenario}_{planner}.png",
+                                     title=f"{scenario} / {planner}", seed=spec.seed))
+    return paths
+
+
+def code_version() -> str:
+    """``git describe`` of the source tree the job ran on ("unknown" outside a checkout)."""
+    import subprocess
+
+    try:
+        out = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=REPO, capture_output=True,
+                             text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return out.stdout.strip() if out.returncode == 0 and out.stdout.strip() else "unknown"
+
+
+def failures(runs: pd.DataFrame) -> list[tuple[str, int, str]]:
+    """(planner, number of runs, message) for every distinct error, planners in paper order."""
+    err = runs[runs["status"] != "ok"]
+    counts = err.groupby(["planner", "error"], sort=False).size()
+    order = {p: k for k, p in enumerate(PLANNER_ORDER)}
+    return sorted(((p, int(n), msg) for (p, msg), n in counts.items()), key=lambda x: order.get(x[0], 9))
+
+
+def readme_text(experiment: Experiment, batch: BatchResult, summary: pd.DataFrame, findings: pd.DataFrame,
+                figures: list[Path], out_dir: Path, sweep: BatchResult | None) -> str:
+    runs = batch.table
+    lines = ["# Paper reproduction (generated by `occsim paper`)", "",
+             f"{experiment.description}".strip(), "",
+             f"{len(runs)} runs: {int((runs['status'] == 'ok').sum())} ok, {batch.errors} errors, "
+             f"code `{code_version()}`. Regenerate with `occsim paper`; raw rows in `runs.parquet`, "
+             "grouped numbers in `summary.csv`.", ""]
+    failed = failures(runs)
+    if failed:
+        lines += ["**Runs without results:**", ""]
+        lines += [f"- `{p}` ({n} run{'s' if n > 1 else ''}): {msg}" for p, n, msg in failed]
+        lines.append("")
+    lines += ["## The paper's findings", "", to_markdown(findings), "",
+              "## Summary per scenario x planner", "",
+              "Collision rate with a 95% Wilson interval; planning time [ms]: median of the runs' "
+              "medians, the worst run's 95th percentile, and the maximum (replanning steps).", "",
+              to_markdown(markdown_view(summary.drop(columns=["error"], errors="ignore"))), ""]
+    rel = [p.relative_to(out_dir) for p in figures]
+    velocity = [p for p in rel if p.name.startswith("velocity_") and p.name != "velocity_all.png"]
+    if velocity:
+        lines += ["## Velocity vs progress (paper Figs. 5, 7, 10)", ""]
+        lines += [f"![{p.stem}]({p.as_posix()})" for p in velocity]
+        lines.append("")
+    snaps = [p for p in rel if p.name.startswith("snapshot_")]
+    if snaps:
+        lines += ["## Snapshots with the hidden set and danger zone (paper Fig. 8)", "",
+                  "Red: the tracked hidden set; hatched: where a pursuer's rear at the lane's top speed "
+                  "would be in the danger zone of the ego's state (no evasive manoeuvre escapes it). The "
+                  "plan is safe while the two stay apart.", ""]
+        lines += [f"![{p.stem}]({p.as_posix()})" for p in snaps] + [""]
+    gifs = [p for p in rel if p.suffix == ".gif"]
+    if gifs:
+        lines += ["## Episodes (bird's-eye)", ""] + [f"![{p.stem}]({p.as_posix()})" for p in gifs] + [""]
+    sweeps = [p for p in rel if p.name.startswith("sweep_")]
+    if sweeps:
+        lines += ["## Traffic density sweep", ""]
+        if sweep is not None:
+            lines += [f"{sweep.table.shape[0]} runs in `{sweep.out_dir.relative_to(out_dir).as_posix()}/`.", ""]
+        lines += [f"![{p.stem}]({p.as_posix()})" for p in sweeps] + [""]
+    return "\n".join(lines)
+
+
+def run_paper(runner, out_dir: Path = DEFAULT_OUT, experiment_path: Path = PAPER_TOML,
+              sweep_path: Path | None = SWEEP_TOML, *, progress: bool = True, animate: bool = True,
+              fresh: bool = False) -> PaperResult:
+    """Runs the paper experiment (and the density sweep) and writes everything. Error rows
+    from an earlier invocation are retried, so results appear as soon as a planner lands.
+
+    ``runner`` is a ``ProcessRunner`` or ``DaskRunner``, shared by both batches."""
+    out_dir = Path(out_dir)
+    experiment = load_experiment(experiment_path)
+    sweep_exp = load_experiment(sweep_path) if sweep_path is not None else None
+    with runner:  # one set of workers for both batches: kernels compile once per worker
+        batch = run_batch(experiment, out_dir, runner, retry_errors=True, fresh=fresh, progress=progress)
+        batches = [batch]
+        sweep = None
+        if sweep_exp is not None:
+            sweep = run_batch(sweep_exp, out_dir / "density_sweep", runner, retry_errors=True, fresh=fresh,
+                              progress=progress)
+            batches.append(sweep)
+    summary, _ = write_report(batch.table, out_dir)
+    findings = findings_frame(summary)
+    atomic_write_bytes(out_dir / "findings.md", to_markdown(findings).encode())
+    figures = velocity_figures(batch.table, out_dir / TRACES, out_dir / FIGURES)
+    if sweep is not None:
+        write_report(sweep.table, sweep.out_dir)
+        figures += sweep_figures(sweep.table, out_dir / FIGURES)
+    if animate:
+        figures += snapshots(experiment, out_dir)
+        figures += animations(experiment, batch.table, out_dir)
+    readme = readme_text(experiment, batch, summary, findings, figures, out_dir, sweep)
+    atomic_write_bytes(out_dir / "README.md", readme.encode())
+    return PaperResult(out_dir, tuple(batches), summary, findings, tuple(figures))

@@ -208,7 +208,7 @@ def _falsify(raw: Any, where: str) -> FalsifySettings:
 
 def parse_campaign(raw: dict, source: Path) -> CampaignConfig:
     """Validate the file's structure (the scenarios themselves are checked by
-    :func:`occsim.campaign.campaign.check_spaces`, which needs the networks)."""
+    :func:`occsim.campaign.runs.check_spaces`, which needs the networks)."""
     from occsim.batch.grid import _scenario_path
 
     where = str(source)

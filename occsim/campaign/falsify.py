@@ -29,6 +29,7 @@ from occsim.batch.runner import run_batch
 from occsim.campaign.config import CampaignConfig, FalsifySettings
 from occsim.campaign.space import SEED_LIMIT, PursuerSample, SampleSpace, sample_at, stable_key
 from occsim.campaign.replay import prune, write_replay
+from occsim.campaign.runs import run_spec
 from occsim.batch.grid import Experiment, RunSpec
 from occsim.batch.outputs import atomic_write_bytes
 from occsim.reporting.report import to_markdown
@@ -159,8 +160,6 @@ def run_search(config: CampaignConfig, labels: dict, out_dir: Path, runner, *, p
     """Run (or resume; ``fresh``: run again) the search for every scenario x planner of
     ``config`` (``labels``: label -> ``campaign.LabelInfo``); a pair stops as soon as it has
     found a contact (no approach can be closer)."""
-    from occsim.campaign.campaign import run_spec
-
     settings = config.falsify
     folder = Path(out_dir) / FALSIFY
     pairs = [(label, planner) for label in config.labels for planner in config.planners]

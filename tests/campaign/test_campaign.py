@@ -13,7 +13,8 @@ import pytest
 
 from occsim.cli import main
 from occsim.errors import OccsimInputError
-from occsim.campaign.campaign import CAMPAIGN_TOML, campaign_runs, check_spaces
+from occsim.campaign.campaign import CAMPAIGN_TOML, campaign_runs
+from occsim.campaign.runs import check_spaces
 from occsim.campaign.config import FalsifySettings, load_campaign, parse_campaign, select
 from occsim.campaign.report import safety_failures, summarise_campaign
 from occsim.campaign.space import LaneOption, SampleSpace, draw_sample, draw_samples

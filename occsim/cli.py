@@ -179,7 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--figures", action="store_true", help="also draw velocity and sweep figures")
     rp.set_defaults(func=_cmd_report)
 
-    be = sub.add_parser("bench", help="performance benchmarks (DESIGN §6), printed and written as JSON")
+    be = sub.add_parser("bench", help="performance benchmarks (docs/DESIGN.md §6.3), printed and written as JSON")
     be.add_argument("--quick", action="store_true", help="a reduced run (under a minute)")
     be.add_argument("--json", help="output file (default results/bench.json, or bench_quick.json with --quick)")
     be.set_defaults(func=_cmd_bench)

@@ -1,4 +1,4 @@
-"""The operational design domain: what a hidden vehicle may be and do (DESIGN §1)."""
+"""The operational design domain: what a hidden vehicle may be and do (docs/DESIGN.md §2)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Batch throughput with one and two worker processes (DESIGN §6: 2 workers >= 1.7x of 1).
+"""Batch throughput with one and two worker processes (docs/DESIGN.md §6.3: 2 workers >= 1.7x of 1).
 
 Steady-state numbers: the workers are started and warmed up (imports, compiled kernels,
 network cache) before the clock starts, because that one-off cost is not what a long batch

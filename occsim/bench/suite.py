@@ -1,4 +1,4 @@
-"""``occsim bench``: the performance figures of DESIGN §6, measured in one run on this machine.
+"""``occsim bench``: the performance figures of docs/DESIGN.md §6.3, measured in one run on this machine.
 
 Each figure is a median (or ratio of medians) from one invocation; nothing here is asserted
 by unit tests. ``quick`` shrinks repetitions so the whole run stays under a minute.

@@ -10,7 +10,7 @@ import pandas as pd
 
 from occsim.reporting.report import to_markdown, wilson_interval
 
-SAFE_PLANNERS = ("hybrid", "baseline")  # the planners that must never collide (DESIGN §6)
+SAFE_PLANNERS = ("hybrid", "baseline")  # the planners that must never collide (docs/DESIGN.md §6.4)
 
 
 def _flag(series: pd.Series) -> np.ndarray:
@@ -23,7 +23,7 @@ def admissible_mask(table: pd.DataFrame) -> np.ndarray:
     """Episodes in which every pursuer present was admissible. An episode whose pursuer had no
     room in the hidden set (none spawned) counts: every vehicle in it is a legitimate one. Only a
     scripted pursuer placed where the ego had already seen empty road makes an episode
-    inadmissible (not a safety failure of the planner, DESIGN §1)."""
+    inadmissible (not a safety failure of the planner, docs/DESIGN.md §1.1)."""
     return np.array([v is None or (isinstance(v, float) and math.isnan(v)) or bool(v)
                      for v in table["pursuer_admissible"]], dtype=bool)
 

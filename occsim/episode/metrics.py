@@ -13,7 +13,7 @@ def _first_time(t: np.ndarray, mask: np.ndarray) -> float:
 
 def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s: float | None,
               crest_s: float | None, ego_length: float, overtaken: bool | None) -> dict:
-    """Summary fields of DESIGN §5 computable from the trace and route facts.
+    """Summary fields of docs/DESIGN.md §6.1 computable from the trace and route facts.
 
     Args:
         junction_s: path arc length where the route's first junction begins (None if none).

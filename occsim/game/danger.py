@@ -9,7 +9,7 @@ rollout's occupancy interval of a lane is touched exactly when the two intervals
 A box of states (p in [p_lo, p_hi], v in [v_lo, v_hi]) uses the extreme corners, which makes
 "the box is dangerous" mean "some state of it is".
 
-Follower rule (DESIGN §1). While the ego is certainly present in one of its own-direction lanes
+Follower rule (docs/DESIGN.md §1.2). While the ego is certainly present in one of its own-direction lanes
 (centre within the lane's half width + half the ego's width, less the cell inflation; see
 occupancy.py) and every pursuer of the box on that path is behind the ego's rear there, a
 pursuer whose front is in that lane brakes so as not to run into the ego: it collides only if

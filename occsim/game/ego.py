@@ -1,4 +1,4 @@
-"""The ego vehicle's state and limits in the route's Frenet frame (DESIGN §1, Dynamics)."""
+"""The ego vehicle's state and limits in the route's Frenet frame (docs/DESIGN.md §1.13)."""
 
 from __future__ import annotations
 

@@ -57,7 +57,7 @@ def speed_bound(D, T, a_max: float, v_cap=np.inf) -> np.ndarray:
     is attained (hence tight): accelerate at ``a_max`` for the whole ``T`` from speed
     ``v - a_max*T`` (first case), or wait at rest and then accelerate for ``v/a_max`` seconds
     (second case); either covers exactly ``D``. The cap holds independently (ODD), and the
-    bound never exceeds the looser ``sqrt((D/T)^2 + 2*a_max*D)`` of DESIGN.md: squaring the
+    bound never exceeds the looser ``sqrt((D/T)^2 + 2*a_max*D)`` (docs/DESIGN.md §1.4): squaring the
     first case gives ``(D/T)^2 + a_max*D + a_max^2*T^2/4`` which is at most
     ``(D/T)^2 + 2*a_max*D`` because ``D >= a_max*T^2/4`` there.
 

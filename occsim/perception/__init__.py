@@ -1,4 +1,4 @@
-"""The occlusion layer: what the ego's sensor sees (DESIGN §1, "Field of view").
+"""The occlusion layer: what the ego's sensor sees (docs/DESIGN.md §1.3).
 
 Modules (import them directly; nothing is imported or compiled here):
     occluders   vehicle footprints and static polygons packed for the kernel

@@ -46,7 +46,7 @@ class FrsOccupancy:
 
     def _ahead(self, sh: ShadowArrays) -> ShadowArrays:
         """Drop the shadows behind the ego on its own route lanes: vehicles there are its
-        followers, bound by the follower rule to brake for it (DESIGN §1)."""
+        followers, bound by the follower rule to brake for it (docs/DESIGN.md §1.2)."""
         if len(sh) == 0:
             return sh
         route, graph = self.ctx.route, self.ctx.graph

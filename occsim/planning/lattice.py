@@ -1,4 +1,4 @@
-"""The spatio-temporal lattice in the route's Frenet frame (DESIGN §1, Dynamics).
+"""The spatio-temporal lattice in the route's Frenet frame (docs/DESIGN.md §1.13).
 
 An edge holds (a_lon, a_lat) constant for one planning step. With a_lon on a 2 m/s^2 grid,
 a_lat on a 2 m/s^2 grid and a 0.5 s step, a node whose speeds sit on the 1 m/s grid moves to

@@ -1,4 +1,4 @@
-"""The paper's qualitative findings (DESIGN §4) checked against a grouped summary.
+"""The paper's qualitative findings (docs/DESIGN.md §5.2) checked against a grouped summary.
 
 Each check compares planners on one scenario family (a built-in name with or without
 ``_traffic``); a check whose planners have no successful runs is reported as pending, never

@@ -1,5 +1,5 @@
 """Reading scenario TOML files into :class:`Scenario`, with ``--set`` overrides and one-line
-errors that name the offending key (DESIGN §5)."""
+errors that name the offending key (docs/DESIGN.md §5.3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Typed scenario definitions (DESIGN §4). Parsing and validation live in ``loader.py``."""
+"""Typed scenario definitions (docs/DESIGN.md §5). Parsing and validation live in ``loader.py``."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from occsim.odd import ODD
 
 class Behaviour(str, Enum):
     """How a scripted pursuer drives once spawned (all ignore right of way and the ego, except
-    for the follower rule the harness enforces, DESIGN §1)."""
+    for the follower rule the harness enforces, docs/DESIGN.md §1.2)."""
 
     CONSTANT = "constant"                  # hold the spawn speed
     MAX_SPEED = "max_speed"                # accelerate at a_max to limit + tol, hold it

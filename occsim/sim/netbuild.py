@@ -8,7 +8,7 @@ from pathlib import Path
 
 from occsim.sim.sumo_home import sumo_binary
 
-#: Options every built-in network is built with (DESIGN §3): opposite lanes share the
+#: Options every built-in network is built with (docs/DESIGN.md §4.4): opposite lanes share the
 #: centre line, no U-turn connections, coordinates kept exactly as written.
 NETCONVERT_OPTIONS = (
     "--opposites.guess", "true",

@@ -1,4 +1,4 @@
-"""Scripted pursuer speeds: the behaviours of DESIGN §1 plus the follower rule."""
+"""Scripted pursuer speeds: the behaviours of docs/DESIGN.md §5.3 plus the follower rule (§1.2)."""
 
 from __future__ import annotations
 

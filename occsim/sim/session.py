@@ -16,7 +16,7 @@ class SumoSession:
     """Starts SUMO with occsim's options and closes it on exit.
 
     Options: 0.1 s steps, ``--seed``, collisions reported but not acted upon and checked in
-    junctions with no minimum gap (a cross-check of the footprint test, DESIGN §3).
+    junctions with no minimum gap (a cross-check of the footprint test, docs/DESIGN.md §4.3).
     """
 
     def __init__(self, net_file: Path, additional_files: tuple[Path, ...] = (),

@@ -145,7 +145,7 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     Pair i: the ego from ego0[i] executing man[i] (a Manoeuvre, closed form) until t_end[i];
     a pursuer on path pid[i] of ``bank`` with front at front0[i], speed v0[i], body
     length/width, speed cap vcap[i]; strategies accel[i] (S, T), sampled every dt. The
-    follower rule of DESIGN §1: while the pursuer's front is in one of the ego's route lanes,
+    follower rule of docs/DESIGN.md §1.2: while the pursuer's front is in one of the ego's route lanes,
     the ego's centre lies within that lane's half width plus half its own width, and the ego's
     rearmost corner is ahead of the pursuer's front, the pursuer brakes at d_max whenever going
     on for a step would leave it unable to stop before the ego's own stopping point at d_max

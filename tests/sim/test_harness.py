@@ -90,7 +90,7 @@ def test_footprint_check_flags_a_head_on_overlap_on_the_opposite_lane_at_the_exa
     assert flagged is not None
     assert flagged[0] == expected_tick
     assert flagged[1] < 4.5 and flagged[1] + 2.0 >= 4.5   # overlapping by less than one tick of closing
-    # SUMO's own check is only a cross-check (DESIGN §3: it misreads opposite-lane geometry);
+    # SUMO's own check is only a cross-check (docs/DESIGN.md §4.3: it misreads opposite-lane geometry);
     # it is recorded beside ours, never used as the signal.
     # SUMO 1.28 (pinned) reports this contact early, which is why it is not the signal.
     assert sumo_first is not None and sumo_first < expected_tick

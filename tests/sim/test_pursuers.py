@@ -1,4 +1,4 @@
-"""The follower rule the harness enforces on pursuers (DESIGN §1)."""
+"""The follower rule the harness enforces on pursuers (docs/DESIGN.md §1.2)."""
 
 import numpy as np
 

@@ -33,7 +33,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_nets(args: argparse.Namespace) -> int:
-    from occsim.sim.netbuild import build_all
+    from occsim.scenarios.netbuild import build_all
 
     for path in build_all():
         print(f"built {path}")
@@ -163,7 +163,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--fcd", action="store_true", help="also write SUMO's FCD XML (fcd.xml)")
     r.set_defaults(func=_cmd_run)
 
-    n = sub.add_parser("nets", help="rebuild the built-in networks with netconvert")
+    n = sub.add_parser("nets", help="rebuild the built-in networks with netconvert (from a checkout's sumo_nets/)")
     n.set_defaults(func=_cmd_nets)
 
     b = sub.add_parser("batch", help="run an experiment grid; writes DIR/runs.parquet (resumable)")
@@ -187,14 +187,14 @@ def build_parser() -> argparse.ArgumentParser:
     pp = sub.add_parser("paper", help="reproduce the paper's scenarios into results/paper/")
     _add_runner_options(pp)
     pp.add_argument("--out", help="output folder (default results/paper)")
-    pp.add_argument("--experiment", help="experiment TOML (default experiments/paper.toml)")
+    pp.add_argument("--experiment", help="experiment TOML (default: the built-in paper.toml)")
     pp.add_argument("--no-sweep", action="store_true", help="skip the traffic density sweep")
     pp.add_argument("--no-animation", action="store_true", help="skip the bird's-eye GIFs and snapshots")
     pp.set_defaults(func=_cmd_paper)
 
     c = sub.add_parser("campaign", help="adversarial campaign over the hidden set (+ falsification search); "
                                         "writes DIR/campaign.parquet and DIR/failures/*.toml (resumable)")
-    c.add_argument("--config", help="campaign TOML (default experiments/campaign.toml)")
+    c.add_argument("--config", help="campaign TOML (default: the built-in campaign.toml)")
     c.add_argument("--episodes", type=int, help="samples per scenario, each run by every planner (default 10)")
     c.add_argument("--scenarios", nargs="+", metavar="NAME",
                    help="scenarios of the campaign file, or any built-in or path (comma or space separated)")

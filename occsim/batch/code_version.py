@@ -13,6 +13,8 @@ from pathlib import Path
 def code_digest() -> str:
     """16 hex digits over the relative paths and bytes of every ``.py`` file of the package;
     the same for any checkout of the same code."""
+    # The package folder itself (checkout or site-packages alike): the paths are relative to
+    # it, so an installed copy of the same code has the same digest.
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py"), key=lambda p: p.relative_to(root).as_posix()):

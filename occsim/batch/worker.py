@@ -77,7 +77,7 @@ def warm_up(spec: RunSpec | None = None) -> int:
 
     import occsim.episode.loop  # noqa: F401
     from occsim.planning.base import PlannerKind
-    from occsim.sim.sumo_home import sumo_home
+    from occsim.scenarios.sumo_home import sumo_home
 
     sumo_home()
     import libsumo  # noqa: F401

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -11,8 +10,7 @@ from occsim.game.closed_loop import GameContext, plan_safe
 from occsim.game.ego import EgoState
 from occsim.game.observed import Observed
 from occsim.hidden.shadows import ShadowArrays
-
-_NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
+from occsim.scenarios.catalogue import networks_dir
 
 
 def _scenes():
@@ -30,7 +28,7 @@ def _scenes():
         ("overtake", ["E0"], [EgoState(300.0, 0.0, 12.0), EgoState(300.0, 1.5, 12.0, 1.0), EgoState(300.0, 3.5, 12.0)],
          [("-E0_0", 0.0, 1450.0, 20.0, True), ("E0_0", 325.0, 500.0, 20.0, False)], 318.25),
     ):
-        net = load_network(_NETS / name / f"{name}.net.xml")
+        net = load_network(networks_dir() / name / f"{name}.net.xml")
         ctx = GameContext.build(net, build_route(net, edges))
         g = ctx.graph
         sh = ShadowArrays(lane=np.array([g.index(r[0]) for r in rows], dtype=np.int64),

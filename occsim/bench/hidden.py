@@ -12,7 +12,6 @@ import re
 import time
 from dataclasses import dataclass
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 
@@ -21,8 +20,7 @@ from occsim.road.lane_graph import LaneGraph, lanes_of_interest
 from occsim.odd import ODD
 from occsim.road.route import build_route
 from occsim.road.sumo_net import load_network
-
-NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
+from occsim.scenarios.catalogue import networks_dir
 
 
 @dataclass(frozen=True, eq=False)
@@ -146,22 +144,22 @@ def builtin_scene(name: str, dt: float = 0.1, duration: float = 12.0) -> Scene:
     behind a 12 m truck, edging out onto the oncoming lane)."""
     n = int(round(duration / dt)) + 1
     if name == "summit":
-        net = load_network(NETS / "blind_summit" / "blind_summit.net.xml")
+        net = load_network(networks_dir() / "blind_summit" / "blind_summit.net.xml")
         route = build_route(net, ["E0"])
         poses = _ego_poses(route, 160.0, lambda s: 25.0, n, dt, np.zeros(n), 100.0, lambda k, s: ())
     elif name == "junction":
-        net = load_network(NETS / "t_junction" / "t_junction.net.xml")
+        net = load_network(networks_dir() / "t_junction" / "t_junction.net.xml")
         route = build_route(net, ["S2J", "J2W"])
         parked = net.lane("W2J_0").centre
         trucks = tuple(box(*parked.position(s, -1.2), float(parked.heading(s)), 12.0, 2.5) for s in (159.0, 174.0))
-        text = (NETS / "t_junction" / "t_junction.poly.add.xml").read_text()
+        text = (networks_dir() / "t_junction" / "t_junction.poly.add.xml").read_text()
         buildings = tuple(np.array([[float(c) for c in p.split(",")] for p in shape.split()])
                           for shape in re.findall(r'shape="([^"]+)"', text))
         # slow down towards the stop line at s = 92.5 and creep up to it
         speed = lambda s: float(np.clip(8.0 * np.sqrt(max(89.0 - s, 0.0) / 56.5), 0.8, 8.0)) if s < 92.0 else 0.0
         poses = _ego_poses(route, 32.5, speed, n, dt, np.zeros(n), 100.0, lambda k, s: trucks + buildings)
     elif name == "overtake":
-        net = load_network(NETS / "overtake" / "overtake.net.xml")
+        net = load_network(networks_dir() / "overtake" / "overtake.net.xml")
         route = build_route(net, ["E0"])
         lateral = np.minimum(0.4 * dt * np.arange(n), 2.5)
 

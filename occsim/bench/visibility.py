@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -22,8 +21,8 @@ from occsim.perception.sumo_polys import read_polygons
 from occsim.perception.terrain import Terrain
 from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility, lane_visibility_batch
 from occsim.road.sumo_net import load_network
+from occsim.scenarios.catalogue import networks_dir
 
-_NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
 TRUCK = (12.0, 2.5)  # length, width [m]
 
 
@@ -55,7 +54,7 @@ class Scene:
 
 
 def overtake_scene() -> Scene:
-    net = load_network(_NETS / "overtake" / "overtake.net.xml")
+    net = load_network(networks_dir() / "overtake" / "overtake.net.xml")
     truck_x = 500.0
     ego_x = truck_x - TRUCK[0] / 2 - 10.0 - 4.5 / 2
     return Scene("overtake", Sensor(ego_x, -1.75, 0.0, 1.6, 200.0), Occluders.empty(),
@@ -64,8 +63,8 @@ def overtake_scene() -> Scene:
 
 
 def junction_scene() -> Scene:
-    net = load_network(_NETS / "t_junction" / "t_junction.net.xml")
-    buildings = read_polygons(_NETS / "t_junction" / "t_junction.poly.add.xml")
+    net = load_network(networks_dir() / "t_junction" / "t_junction.net.xml")
+    buildings = read_polygons(networks_dir() / "t_junction" / "t_junction.poly.add.xml")
     # parked on W2J's curb (right edge y = -3.5), mostly off the lane, fronts 20 m and 35 m
     # before the junction's west edge
     trucks = np.array([[-26.0, -4.25, 0.0, *TRUCK], [-41.0, -4.25, 0.0, *TRUCK]])
@@ -74,7 +73,7 @@ def junction_scene() -> Scene:
 
 
 def summit_scene() -> Scene:
-    net = load_network(_NETS / "blind_summit" / "blind_summit.net.xml")
+    net = load_network(networks_dir() / "blind_summit" / "blind_summit.net.xml")
     x = 300.0
     z = float(net.lane("E0_0").centre.elevation(x))
     return Scene("summit", Sensor(x, -1.75, z, 1.6, 100.0), Occluders.empty(), np.zeros((0, 5)),

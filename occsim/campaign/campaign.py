@@ -28,9 +28,9 @@ from occsim.campaign.replay import prune, write_replay
 from occsim.batch.grid import Experiment, RunSpec, load_scenario_values
 from occsim.batch.outputs import atomic_write_bytes
 from occsim.batch.runs_table import write_runs_table
+from occsim.scenarios.catalogue import experiment_path
 
-REPO = Path(__file__).resolve().parents[2]
-CAMPAIGN_TOML = REPO / "experiments" / "campaign.toml"
+CAMPAIGN_TOML = experiment_path("campaign")
 DEFAULT_OUT = Path("results") / "campaign"
 CAMPAIGN_TABLE = "campaign.parquet"
 FAILURES = "failures"

@@ -14,10 +14,10 @@ from occsim.reporting.findings import findings_frame
 from occsim.batch.grid import Experiment, load_experiment
 from occsim.batch.outputs import atomic_write_bytes
 from occsim.reporting.report import markdown_view, to_markdown, write_report
+from occsim.scenarios.catalogue import experiment_path
 
-REPO = Path(__file__).resolve().parents[2]
-PAPER_TOML = REPO / "experiments" / "paper.toml"
-SWEEP_TOML = REPO / "experiments" / "density_sweep.toml"
+PAPER_TOML = experiment_path("paper")
+SWEEP_TOML = experiment_path("density_sweep")
 DEFAULT_OUT = Path("results") / "paper"
 FIGURES = "figures"
 
@@ -94,11 +94,17 @@ def snapshots(experiment: Experiment, out_dir: Path) -> list[Path]:
 
 
 def code_version() -> str:
-    """``git describe`` of the source tree the job ran on ("unknown" outside a checkout)."""
+    """``git describe`` of the source tree the job ran on ("unknown" outside a checkout, e.g.
+    an installed copy)."""
     import subprocess
 
+    # Only a source checkout (<root>/occsim/ next to <root>/.git) is described: an installed
+    # copy lives in site-packages, which may sit inside some unrelated repository.
+    root = Path(__file__).resolve().parents[2]
+    if not ((root / ".git").exists() and (root / "pyproject.toml").is_file()):
+        return "unknown"
     try:
-        out = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=REPO, capture_output=True,
+        out = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=root, capture_output=True,
                              text=True, timeout=10)
     except (OSError, subprocess.SubprocessError):
         return "unknown"

@@ -1,31 +1,57 @@
-"""The built-in scenarios (TOML files shipped in the package) and built-in networks."""
+"""The built-in scenarios, networks and experiment files: package data, found through
+``importlib.resources`` so that an installed copy needs no checkout."""
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from importlib import resources
 from pathlib import Path
 
 from occsim.errors import OccsimInputError
-from occsim.sim.netbuild import nets_dir
 
-_BUILTIN = Path(__file__).resolve().parent / "builtin"
+
+def _data_dir(name: str) -> Path:
+    """A data folder of this package as a real path (SUMO and netconvert need files on disk,
+    so occsim must be installed unzipped, as pip does)."""
+    folder = resources.files("occsim.scenarios") / name
+    if not isinstance(folder, Path):
+        raise OccsimInputError(f"occsim's package data is not on the file system ({folder}); "
+                               "install occsim unzipped (pip install)")
+    return folder.resolve()
+
+
+def scenarios_dir() -> Path:
+    """The built-in scenario TOML files."""
+    return _data_dir("builtin")
+
+
+def networks_dir() -> Path:
+    """The built networks, one folder each: ``<name>/<name>.net.xml``, ``<name>.sumocfg`` and
+    any ``<name>.poly.add.xml`` (their plain-XML sources are in the checkout's ``sumo_nets/``)."""
+    return _data_dir("networks")
+
+
+def experiment_path(name: str) -> Path:
+    """A built-in experiment or campaign file that a command defaults to (``paper``,
+    ``density_sweep``, ``campaign``)."""
+    return _data_dir("experiments") / f"{name}.toml"
 
 
 def builtin_names() -> list[str]:
-    return sorted(p.stem for p in _BUILTIN.glob("*.toml"))
+    return sorted(p.stem for p in scenarios_dir().glob("*.toml"))
 
 
 def builtin_path(name: str) -> Path:
-    return _BUILTIN / f"{name}.toml"
+    return scenarios_dir() / f"{name}.toml"
 
 
 def builtin_networks() -> list[str]:
-    root = nets_dir()
+    root = networks_dir()
     return sorted(p.name for p in root.iterdir() if (p / f"{p.name}.sumocfg").exists()) if root.exists() else []
 
 
 def builtin_network(name: str) -> tuple[Path, tuple[Path, ...]]:
-    return read_sumocfg(nets_dir() / name / f"{name}.sumocfg")
+    return read_sumocfg(networks_dir() / name / f"{name}.sumocfg")
 
 
 def read_sumocfg(cfg: Path) -> tuple[Path, tuple[Path, ...]]:

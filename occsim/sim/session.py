@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 from types import ModuleType
 
-from occsim.sim.sumo_home import sumo_home
+from occsim.scenarios.sumo_home import sumo_home
 
 STEP_LENGTH_S = 0.1
 _open_sessions = 0  # libsumo has a single global simulation per process

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from occsim.batch.runner import run_batch
-from occsim.campaign.campaign import CAMPAIGN_TABLE, FAILURES, REPO, run_campaign, run_with_search
+from occsim.campaign.campaign import CAMPAIGN_TABLE, FAILURES, run_campaign, run_with_search
 from occsim.campaign.config import load_campaign, select
 from occsim.campaign.report import admissible_mask, safety_failures
 from occsim.campaign.falsify import FALSIFY, run_search
@@ -21,6 +21,8 @@ from occsim.batch.pool_runner import ProcessRunner
 from occsim.planning.base import PlannerKind
 from occsim.scenarios.loader import load_scenario
 
+# the smoke and regression files are examples of the checkout, not package data
+REPO = Path(__file__).resolve().parents[2]
 SMOKE_TOML = REPO / "experiments" / "campaign_smoke.toml"
 # safe-planner collisions the campaign once found, kept as replay files once fixed
 REGRESSIONS = sorted((REPO / "experiments").glob("campaign_failure_*.toml"))

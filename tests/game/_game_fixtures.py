@@ -13,8 +13,9 @@ from occsim.game.ego import EgoLimits, EgoState
 from occsim.hidden.shadows import ShadowArrays
 from occsim.road.route import build_route
 from occsim.road.sumo_net import load_network
+from occsim.scenarios.catalogue import networks_dir
 
-NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
+NETS = networks_dir()
 SCENES = {"summit": ("blind_summit", ["E0"]), "junction": ("t_junction", ["S2J", "J2W"]),
           "overtake": ("overtake", ["E0"])}
 

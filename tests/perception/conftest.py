@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,8 +11,9 @@ from occsim.perception.occluders import Occluders
 from occsim.perception.terrain import Terrain
 from occsim.perception.visibility import Sensor
 from occsim.road.sumo_net import load_network
+from occsim.scenarios.catalogue import networks_dir
 
-NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
+NETS = networks_dir()
 
 
 @pytest.fixture(scope="session")

@@ -12,10 +12,10 @@ from occsim.perception.fov import fov_polygon
 from occsim.perception.occluders import Occluders, vehicle_corners
 from occsim.perception.sumo_polys import read_polygons
 from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility
+from occsim.scenarios.catalogue import networks_dir
 
-from pathlib import Path
 
-NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
+NETS = networks_dir()
 
 
 def test_junction_snapshot_layers(junction_net, tmp_path):

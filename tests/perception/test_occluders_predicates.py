@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from fractions import Fraction as F
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,8 +13,9 @@ from occsim.perception._kernels import append_boxes
 from occsim.perception._predicates import in_closed_polygon, orient, orient_exact
 from occsim.perception.occluders import Occluders, vehicle_corners
 from occsim.perception.sumo_polys import read_polygons
+from occsim.scenarios.catalogue import networks_dir
 
-NETS = Path(__file__).resolve().parents[2] / "sumo_nets"
+NETS = networks_dir()
 
 
 def exact_sign(ax, ay, bx, by, cx, cy) -> int:

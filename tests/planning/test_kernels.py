@@ -34,9 +34,9 @@ def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road(
     from occsim.road.sumo_net import load_network
     from occsim.road.lane_graph import lanes_of_interest
     from occsim.odd import ODD
-    from occsim.sim.netbuild import nets_dir
+    from occsim.scenarios.catalogue import networks_dir
 
-    net = load_network(nets_dir() / "overtake" / "overtake.net.xml")
+    net = load_network(networks_dir() / "overtake" / "overtake.net.xml")
     route = build_route(net, ["E0"])
     graph = lanes_of_interest(net, route)
     ctx = PlanningContext.build(net, route, graph, odd=ODD(), limits=EgoLimits(), horizon_steps=4, step_s=0.5,
@@ -71,9 +71,9 @@ def _junction_context():
     from occsim.planning.context import PlanningContext
     from occsim.road.route import build_route
     from occsim.road.sumo_net import load_network
-    from occsim.sim.netbuild import nets_dir
+    from occsim.scenarios.catalogue import networks_dir
 
-    net = load_network(nets_dir() / "t_junction" / "t_junction.net.xml")
+    net = load_network(networks_dir() / "t_junction" / "t_junction.net.xml")
     route = build_route(net, ["S2J", "J2W"])
     ctx = PlanningContext.build(net, route, lanes_of_interest(net, route), odd=ODD(), limits=EgoLimits(),
                                 horizon_steps=4, step_s=0.5, statics=Occluders.empty(), terrain=None,

@@ -4,11 +4,11 @@ import pytest
 from occsim.road.polyline import Polyline
 from occsim.road.route import build_route
 from occsim.road.sumo_net import load_network
-from occsim.sim.netbuild import nets_dir
+from occsim.scenarios.catalogue import networks_dir
 
 
 def _net(name):
-    return load_network(nets_dir() / name / f"{name}.net.xml")
+    return load_network(networks_dir() / name / f"{name}.net.xml")
 
 
 def test_arc_length_and_positions_on_a_right_angle():

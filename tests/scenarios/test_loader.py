@@ -54,8 +54,8 @@ def test_bad_values_give_one_line_errors_naming_the_key(overrides, message):
 
 
 def test_a_user_scenario_file_against_a_sumocfg(tmp_path):
-    from occsim.sim.netbuild import nets_dir
-    cfg = nets_dir() / "t_junction" / "t_junction.sumocfg"
+    from occsim.scenarios.catalogue import networks_dir
+    cfg = networks_dir() / "t_junction" / "t_junction.sumocfg"
     f = tmp_path / "mine.toml"
     f.write_text(f'network = "{cfg}"\nduration_s = 5\n[ego]\nroute = ["E2J", "J2W"]\nstart_s = 20\n'
                  'start_speed_mps = 5\ngoal_s = 250\n')

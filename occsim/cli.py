@@ -129,10 +129,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from occsim.campaign.campaign import CAMPAIGN_TOML, DEFAULT_OUT, report_lines, run_with_search, \
         safe_planner_collided
-    from occsim.campaign.config import load_campaign, parse_planners, select
+    from occsim.campaign.config import load_campaign, select
+    from occsim.scenarios.validation import planner_list
 
     names = [n for item in args.scenarios for n in item.split(",") if n] if args.scenarios is not None else None
-    planners = parse_planners([p for p in args.planners.split(",") if p], "--planners") if args.planners else None
+    planners = planner_list([p for p in args.planners.split(",") if p], "--planners") if args.planners else None
     config = select(load_campaign(args.config or CAMPAIGN_TOML), names, episodes=args.episodes, planners=planners,
                     seed=args.seed, falsify_iterations=args.falsify_iterations)
     out = Path(args.out) if args.out else DEFAULT_OUT

@@ -40,8 +40,9 @@ from typing import Any
 
 from occsim.errors import OccsimInputError
 from occsim.planning.base import PlannerKind
-from occsim.planning.registry import parse_kind
-from occsim.scenarios.loader import read_toml, apply_override, build_scenario, resolve_raw
+from occsim.scenarios.loader import build_scenario, locate_scenario, resolve_raw
+from occsim.scenarios.validation import (Where, apply_override, check_keys, choice, flatten, planner_list,
+                                         read_toml, string)
 from occsim.scenarios.model import Scenario
 
 _TOP_KEYS = {"name", "description", "planners", "seeds", "traces", "scenarios", "scenario", "set", "sweep",
@@ -118,18 +119,6 @@ class Experiment:
     animate: tuple[str, ...] = ()
 
 
-def flatten(table: dict, prefix: str = "") -> dict[str, Any]:
-    """``{"a": {"b": 1}}`` -> ``{"a.b": 1}``; non-table values are leaves."""
-    out: dict[str, Any] = {}
-    for key, value in table.items():
-        path = f"{prefix}.{key}" if prefix else str(key)
-        if isinstance(value, dict):
-            out.update(flatten(value, path))
-        else:
-            out[path] = value
-    return out
-
-
 def load_scenario_values(spec: str, overrides: tuple[tuple[str, Any], ...] | list, base: Path | None = None) -> Scenario:
     """Like ``load_scenario`` but with typed override values (straight from TOML)."""
     from occsim.scenarios.network_check import check_against_network
@@ -172,12 +161,6 @@ def _seeds(value: Any, where: str) -> tuple[int, ...]:
     raise OccsimInputError(f"{where}: seeds must be a count >= 1 or a non-empty list of seeds >= 0, got {value!r}")
 
 
-def _planners(value: Any, where: str) -> tuple[PlannerKind, ...]:
-    if not isinstance(value, list) or not value or not all(isinstance(p, str) for p in value):
-        raise OccsimInputError(f"{where}: planners must be a non-empty list of names, got {value!r}")
-    return tuple(dict.fromkeys(parse_kind(p) for p in value))
-
-
 def _table(value: Any, where: str) -> dict[str, Any]:
     if not isinstance(value, dict):
         raise OccsimInputError(f"{where} must be a table of scenario keys")
@@ -202,12 +185,7 @@ def _entries(raw: dict, where: str) -> list[dict]:
     if not isinstance(tables, list):
         raise OccsimInputError(f"{where}: [[scenario]] must be an array of tables")
     for i, entry in enumerate(tables):
-        if not isinstance(entry, dict):
-            raise OccsimInputError(f"{where}: scenario.{i} must be a table")
-        unknown = sorted(set(entry) - _ENTRY_KEYS)
-        if unknown:
-            raise OccsimInputError(f"{where}: unknown key 'scenario.{i}.{unknown[0]}' "
-                                   f"(allowed: {', '.join(sorted(_ENTRY_KEYS))})")
+        check_keys(entry, _ENTRY_KEYS, Where(where, f"scenario.{i}"))
         if not isinstance(entry.get("name"), str):
             raise OccsimInputError(f"{where}: scenario.{i} needs a name (built-in name or path)")
         entries.append(entry)
@@ -220,19 +198,12 @@ def parse_experiment(raw: dict, source: Path) -> Experiment:
     """Expand and validate the grid; every scenario x sweep point is loaded once so a bad key
     fails here, before any run, with a one-line message."""
     where = str(source)
-    unknown = sorted(set(raw) - _TOP_KEYS)
-    if unknown:
-        raise OccsimInputError(f"{where}: unknown key {unknown[0]!r} (allowed: {', '.join(sorted(_TOP_KEYS))})")
-    name = raw.get("name", source.stem)
-    description = raw.get("description", "")
-    if not isinstance(name, str) or not isinstance(description, str):
-        raise OccsimInputError(f"{where}: name and description must be strings")
-    try:
-        traces = TracePolicy(raw.get("traces", "none"))
-    except ValueError:
-        raise OccsimInputError(f"{where}: traces must be one of {', '.join(t.value for t in TracePolicy)}, "
-                               f"got {raw.get('traces')!r}") from None
-    planners = _planners(raw.get("planners", [k.value for k in PlannerKind]), where)
+    at = Where(where)
+    check_keys(raw, _TOP_KEYS, at)
+    name = string(raw.get("name", source.stem), at / "name")
+    description = string(raw.get("description", ""), at / "description")
+    traces = choice(raw.get("traces", "none"), at / "traces", TracePolicy)
+    planners = planner_list(raw.get("planners", [k.value for k in PlannerKind]), where)
     seeds = _seeds(raw.get("seeds", 1), where)
     common = _table(raw.get("set", {}), f"{where}: [set]")
     sweep = _sweep(raw.get("sweep", {}), f"{where}: [sweep]")
@@ -241,13 +212,13 @@ def parse_experiment(raw: dict, source: Path) -> Experiment:
     for i, entry in enumerate(_entries(raw, where)):
         spec = entry["name"]
         ctx = f"{where}: scenario {spec!r}"
-        e_planners = _planners(entry["planners"], ctx) if "planners" in entry else planners
+        e_planners = planner_list(entry["planners"], ctx) if "planners" in entry else planners
         e_seeds = _seeds(entry["seeds"], ctx) if "seeds" in entry else seeds
         e_sweep = _sweep(entry["sweep"], f"{ctx} sweep") if "sweep" in entry else sweep
         fixed = {**common, **(_table(entry["set"], f"{ctx} set") if "set" in entry else {})}
         sweep_keys.update(k for k, v in e_sweep.items() if len(v) > 1)
         try:
-            path = _scenario_path(spec, source.parent)
+            path = locate_scenario(spec, source.parent)
         except OccsimInputError as exc:
             raise OccsimInputError(f"{where}: {exc}") from None
         keys = sorted(e_sweep)
@@ -279,19 +250,6 @@ def parse_experiment(raw: dict, source: Path) -> Experiment:
             runs[key] = replace(run, keep_trace=True, keep_scene=True)
     return Experiment(name=name, description=description, runs=tuple(runs.values()),
                       sweep_keys=tuple(sorted(sweep_keys)), source=source, animate=tuple(animate))
-
-
-def _scenario_path(spec: str, base: Path) -> str:
-    from occsim.scenarios import catalogue
-
-    if spec in catalogue.builtin_names():
-        return spec
-    path = Path(spec)
-    path = path if path.is_absolute() else (base / path).resolve()
-    if not path.is_file():
-        raise OccsimInputError(f"unknown scenario {spec!r}: not a built-in ({', '.join(catalogue.builtin_names())}) "
-                               f"and no such file {path}")
-    return str(path)
 
 
 def load_experiment(path: str | Path) -> Experiment:

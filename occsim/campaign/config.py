@@ -37,11 +37,13 @@ from pathlib import Path
 from typing import Any
 
 from occsim.errors import OccsimInputError
-from occsim.scenarios.loader import read_toml
+from occsim.batch.grid import load_scenario_values
 from occsim.campaign.space import ALL_BEHAVIOURS, LaneOption, SampleSpace
 from occsim.planning.base import PlannerKind
-from occsim.planning.registry import parse_kind
+from occsim.scenarios.loader import locate_scenario
 from occsim.scenarios.model import Behaviour
+from occsim.scenarios.validation import (Where, check_keys, choice_list, flatten, integer, interval, number,
+                                         planner_list, read_toml, string)
 
 _TOP = {"name", "description", "episodes", "planners", "seed", "falsify", "scenario"}
 _ENTRY = {"name", "duration_s", "spawn_time_s", "speed_frac", "trigger_s", "behaviours", "lane", "set"}
@@ -99,59 +101,18 @@ class CampaignConfig:
         return self.spaces[self.labels.index(label)]
 
 
-def _int(value: Any, where: str, minimum: int) -> int:
-    if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
-        raise OccsimInputError(f"{where} must be an integer >= {minimum}, got {value!r}")
-    return value
-
-
-def _number(value: Any, where: str, lo: float, hi: float | None = None, open_lo: bool = False) -> float:
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-    ok = ok and (value > lo if open_lo else value >= lo) and (hi is None or value <= hi)
-    if not ok:
-        bound = f"{'>' if open_lo else '>='} {lo}" + (f" and <= {hi}" if hi is not None else "")
-        raise OccsimInputError(f"{where} must be a number {bound}, got {value!r}")
-    return float(value)
-
-
-def _range(value: Any, where: str, lo: float, hi: float | None = None) -> tuple[float, float]:
-    if not isinstance(value, list) or len(value) != 2:
-        raise OccsimInputError(f"{where} must be a [low, high] pair, got {value!r}")
-    a, b = (_number(v, where, lo, hi) for v in value)
-    if a > b:
-        raise OccsimInputError(f"{where}: low {a} is above high {b}")
-    return a, b
-
-
-def _keys(table: Any, allowed: set[str], where: str) -> dict:
-    if not isinstance(table, dict):
-        raise OccsimInputError(f"{where} must be a table")
-    unknown = sorted(set(table) - allowed)
-    if unknown:
-        raise OccsimInputError(f"{where}: unknown key {unknown[0]!r} (allowed: {', '.join(sorted(allowed))})")
-    return table
-
-
-def parse_planners(names: Any, where: str) -> tuple[PlannerKind, ...]:
-    if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
-        raise OccsimInputError(f"{where}: planners must be a non-empty list of names, got {names!r}")
-    return tuple(dict.fromkeys(parse_kind(n) for n in names))
-
-
-def _lane(raw: Any, where: str) -> LaneOption:
-    raw = _keys(raw, _LANE, where)
+def _lane(raw: Any, where: Where) -> LaneOption:
+    raw = check_keys(raw, _LANE, where)
     lane, route = raw.get("lane"), raw.get("route")
     if not isinstance(lane, str) or not isinstance(route, list) or not route \
             or not all(isinstance(e, str) for e in route):
         raise OccsimInputError(f"{where} needs lane (a lane id) and route (a list of edge ids)")
-    return LaneOption(lane, tuple(route), _range(raw.get("pos_frac", [0.0, 1.0]), f"{where}.pos_frac", 0.0, 1.0),
-                      _number(raw.get("weight", 1.0), f"{where}.weight", 0.0, open_lo=True),
-                      _range(raw["spawn_time_s"], f"{where}.spawn_time_s", 0.0) if "spawn_time_s" in raw else None)
+    return LaneOption(lane, tuple(route), interval(raw.get("pos_frac", [0.0, 1.0]), where / "pos_frac", 0.0, 1.0),
+                      number(raw.get("weight", 1.0), where / "weight", 0.0, open_lo=True),
+                      interval(raw["spawn_time_s"], where / "spawn_time_s", 0.0) if "spawn_time_s" in raw else None)
 
 
-def _fixed(raw: Any, where: str) -> tuple[tuple[str, Any], ...]:
-    from occsim.batch.grid import flatten
-
+def _fixed(raw: Any, where: Where) -> tuple[tuple[str, Any], ...]:
     if not isinstance(raw, dict):
         raise OccsimInputError(f"{where} must be a table of scenario keys")
     flat = flatten(raw)
@@ -167,16 +128,9 @@ def _fixed(raw: Any, where: str) -> tuple[tuple[str, Any], ...]:
     return tuple(sorted(flat.items()))
 
 
-def _behaviours(value: Any, where: str) -> tuple[Behaviour, ...]:
-    allowed = [b.value for b in Behaviour]
-    if not isinstance(value, list) or not value or not all(v in allowed for v in value):
-        raise OccsimInputError(f"{where} must be a non-empty list of {', '.join(allowed)}; got {value!r}")
-    return tuple(dict.fromkeys(Behaviour(v) for v in value))
-
-
-def parse_entry(raw: dict, where: str, resolve) -> tuple[str, SampleSpace]:
+def parse_entry(raw: dict, where: Where, resolve) -> tuple[str, SampleSpace]:
     """(label, space) of one ``[[scenario]]`` table; ``resolve(name)`` gives the scenario spec."""
-    raw = _keys(raw, _ENTRY, where)
+    raw = check_keys(raw, _ENTRY, where)
     label = raw.get("name")
     if not isinstance(label, str) or not label:
         raise OccsimInputError(f"{where} needs a name (built-in name or path)")
@@ -185,56 +139,55 @@ def parse_entry(raw: dict, where: str, resolve) -> tuple[str, SampleSpace]:
         raise OccsimInputError(f"{where} ({label}) needs at least one [[scenario.lane]] table")
     duration = raw.get("duration_s")
     space = SampleSpace(
-        scenario=resolve(label), lanes=tuple(_lane(l, f"{where}.lane.{i}") for i, l in enumerate(lanes)),
-        spawn_time_s=_range(raw.get("spawn_time_s", [0.0, 6.0]), f"{where}.spawn_time_s", 0.0),
-        speed_frac=_range(raw.get("speed_frac", [0.0, 1.0]), f"{where}.speed_frac", 0.0, 1.0),
-        trigger_s=_range(raw.get("trigger_s", [0.0, 4.0]), f"{where}.trigger_s", 0.0),
-        behaviours=_behaviours(raw["behaviours"], f"{where}.behaviours") if "behaviours" in raw else ALL_BEHAVIOURS,
-        duration_s=None if duration is None else _number(duration, f"{where}.duration_s", 0.0, open_lo=True),
-        fixed=_fixed(raw.get("set", {}), f"{where}.set"))
+        scenario=resolve(label), lanes=tuple(_lane(l, where / "lane" / i) for i, l in enumerate(lanes)),
+        spawn_time_s=interval(raw.get("spawn_time_s", [0.0, 6.0]), where / "spawn_time_s", 0.0),
+        speed_frac=interval(raw.get("speed_frac", [0.0, 1.0]), where / "speed_frac", 0.0, 1.0),
+        trigger_s=interval(raw.get("trigger_s", [0.0, 4.0]), where / "trigger_s", 0.0),
+        behaviours=choice_list(raw["behaviours"], where / "behaviours", Behaviour) if "behaviours" in raw
+        else ALL_BEHAVIOURS,
+        duration_s=None if duration is None else number(duration, where / "duration_s", 0.0, open_lo=True),
+        fixed=_fixed(raw.get("set", {}), where / "set"))
     return label, space
 
 
-def _falsify(raw: Any, where: str) -> FalsifySettings:
-    raw = _keys(raw, _FALSIFY, where)
+def _falsify(raw: Any, where: Where) -> FalsifySettings:
+    raw = check_keys(raw, _FALSIFY, where)
     d = FalsifySettings()
     return FalsifySettings(
-        iterations=_int(raw.get("iterations", d.iterations), f"{where}.iterations", 0),
-        population=_int(raw.get("population", d.population), f"{where}.population", 2),
-        elite_frac=_number(raw.get("elite_frac", d.elite_frac), f"{where}.elite_frac", 0.0, 1.0, open_lo=True),
-        min_std=_number(raw.get("min_std", d.min_std), f"{where}.min_std", 0.0, 1.0, open_lo=True),
-        smoothing=_number(raw.get("smoothing", d.smoothing), f"{where}.smoothing", 0.0, 1.0, open_lo=True))
+        iterations=integer(raw.get("iterations", d.iterations), where / "iterations", 0),
+        population=integer(raw.get("population", d.population), where / "population", 2),
+        elite_frac=number(raw.get("elite_frac", d.elite_frac), where / "elite_frac", 0.0, 1.0, open_lo=True),
+        min_std=number(raw.get("min_std", d.min_std), where / "min_std", 0.0, 1.0, open_lo=True),
+        smoothing=number(raw.get("smoothing", d.smoothing), where / "smoothing", 0.0, 1.0, open_lo=True))
 
 
 def parse_campaign(raw: dict, source: Path) -> CampaignConfig:
     """Validate the file's structure (the scenarios themselves are checked by
     :func:`occsim.campaign.campaign.check_spaces`, which needs the networks)."""
-    from occsim.batch.grid import _scenario_path
-
     where = str(source)
-    raw = _keys(raw, _TOP, where)
+    at = Where(where)
+    raw = check_keys(raw, _TOP, at)
 
     def resolve(name: str) -> str:
         try:
-            return _scenario_path(name, source.parent)
+            return locate_scenario(name, source.parent)
         except OccsimInputError as exc:
             raise OccsimInputError(f"{where}: {exc}") from None
 
-    name, description = raw.get("name", source.stem), raw.get("description", "")
-    if not isinstance(name, str) or not isinstance(description, str):
-        raise OccsimInputError(f"{where}: name and description must be strings")
+    name = string(raw.get("name", source.stem), at / "name")
+    description = string(raw.get("description", ""), at / "description")
     entries = raw.get("scenario", [])
     if not isinstance(entries, list) or not entries:
         raise OccsimInputError(f"{where}: no scenarios (add [[scenario]] tables)")
-    parsed = [parse_entry(e, f"{where}: scenario.{i}", resolve) for i, e in enumerate(entries)]
+    parsed = [parse_entry(e, at / "scenario" / i, resolve) for i, e in enumerate(entries)]
     labels = [label for label, _ in parsed]
     if len(set(labels)) != len(labels):
         raise OccsimInputError(f"{where}: a scenario is listed twice ({labels})")
     return CampaignConfig(
-        name=name, description=description, episodes=_int(raw.get("episodes", 10), f"{where}: episodes", 1),
-        planners=parse_planners(raw.get("planners", [k.value for k in PlannerKind]), where),
-        seed=_int(raw.get("seed", 0), f"{where}: seed", 0), labels=tuple(labels),
-        spaces=tuple(s for _, s in parsed), falsify=_falsify(raw.get("falsify", {}), f"{where}: [falsify]"),
+        name=name, description=description, episodes=integer(raw.get("episodes", 10), at / "episodes", 1),
+        planners=planner_list(raw.get("planners", [k.value for k in PlannerKind]), where),
+        seed=integer(raw.get("seed", 0), at / "seed", 0), labels=tuple(labels),
+        spaces=tuple(s for _, s in parsed), falsify=_falsify(raw.get("falsify", {}), at / "falsify"),
         source=source)
 
 
@@ -248,8 +201,6 @@ def load_campaign(path: str | Path) -> CampaignConfig:
 def default_space(spec: str, label: str) -> SampleSpace:
     """The space of a scenario the campaign file does not describe: its own pursuers' lanes
     and routes, every behaviour, spawn times over the first third of the episode."""
-    from occsim.batch.grid import load_scenario_values
-
     scenario = load_scenario_values(spec, ())
     options = tuple(dict.fromkeys(LaneOption(p.lane, p.route) for p in scenario.pursuers))
     if not options:
@@ -263,8 +214,6 @@ def select(config: CampaignConfig, names: list[str] | None, *, episodes: int | N
            falsify_iterations: int | None = None) -> CampaignConfig:
     """The campaign restricted to ``names`` (labels of the file, or any built-in or path) with
     command-line settings layered over the file's."""
-    from occsim.batch.grid import _scenario_path
-
     labels, spaces = list(config.labels), list(config.spaces)
     if names is not None:
         if not names:
@@ -274,7 +223,7 @@ def select(config: CampaignConfig, names: list[str] | None, *, episodes: int | N
             if name in config.labels:
                 chosen.append((name, config.space(name)))
             else:
-                chosen.append((name, default_space(_scenario_path(name, Path.cwd()), name)))
+                chosen.append((name, default_space(locate_scenario(name, Path.cwd()), name)))
         labels, spaces = [c[0] for c in chosen], [c[1] for c in chosen]
     for flag, value in (("--episodes", episodes), ("--falsify-iterations", falsify_iterations)):
         if value is not None and value < (1 if flag == "--episodes" else 0):

@@ -4,7 +4,6 @@ errors that name the offending key (DESIGN §5)."""
 from __future__ import annotations
 
 import copy
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -13,56 +12,59 @@ from occsim.odd import ODD
 from occsim.scenarios.model import (Behaviour, EgoSpec, FlowSpec, ParkedSpec, PlannerSpec,
                                     PursuerSpec, Scenario, SensorSpec, VehicleSpec)
 from occsim.scenarios import catalogue
+from occsim.scenarios.validation import (apply_override, array, check_keys, choice, integer, number,
+                                         parse_assignment, read_toml, require, string, strings, table)
 
-# key -> (type, minimum or None); "list" items are tables with their own schema.
-_NUM = (int, float)
-_TOP = {"extends": str, "name": str, "variant": str, "network": str, "additional": list, "route_files": list,
-        "duration_s": _NUM, "horizon_steps": int, "ego": dict, "sensor": dict, "odd": dict,
-        "planner": dict, "parked": list, "vehicle": list, "pursuer": list, "traffic": dict}
-_EGO = {"route": list, "start_s": _NUM, "start_speed_mps": _NUM, "goal_s": _NUM,
+# key -> kind of value; "list" items of the tables below are tables with their own schema.
+_NUM, _INT, _STR, _LIST, _TABLE, _ROUTE = "number", "integer", "string", "list", "table", "route"
+_TOP = {"extends": _STR, "name": _STR, "variant": _STR, "network": _STR, "additional": _LIST,
+        "route_files": _LIST, "duration_s": _NUM, "horizon_steps": _INT, "ego": _TABLE, "sensor": _TABLE,
+        "odd": _TABLE, "planner": _TABLE, "parked": _LIST, "vehicle": _LIST, "pursuer": _LIST, "traffic": _TABLE}
+_EGO = {"route": _ROUTE, "start_s": _NUM, "start_speed_mps": _NUM, "goal_s": _NUM,
         "length_m": _NUM, "width_m": _NUM}
 _SENSOR = {"range_m": _NUM, "height_m": _NUM, "sample_spacing_m": _NUM}
 _ODD = {"a_max": _NUM, "d_max": _NUM, "v_tol": _NUM, "l_min": _NUM, "h_min": _NUM}
-_PLANNER = {"horizon_steps": int, "step_s": _NUM}
-_PARKED = {"lane": str, "pos_m": _NUM, "length_m": _NUM, "width_m": _NUM}
-_VEHICLE = {"route": list, "pos_m": _NUM, "speed_mps": _NUM, "length_m": _NUM, "width_m": _NUM}
-_PURSUER = {"route": list, "lane": str, "pos_m": _NUM, "speed_mps": _NUM, "spawn_time_s": _NUM,
-            "behaviour": str, "trigger_s": _NUM, "length_m": _NUM, "width_m": _NUM,
+_PLANNER = {"horizon_steps": _INT, "step_s": _NUM}
+_PARKED = {"lane": _STR, "pos_m": _NUM, "length_m": _NUM, "width_m": _NUM}
+_VEHICLE = {"route": _ROUTE, "pos_m": _NUM, "speed_mps": _NUM, "length_m": _NUM, "width_m": _NUM}
+_PURSUER = {"route": _ROUTE, "lane": _STR, "pos_m": _NUM, "speed_mps": _NUM, "spawn_time_s": _NUM,
+            "behaviour": _STR, "trigger_s": _NUM, "length_m": _NUM, "width_m": _NUM,
             "pos_frac": _NUM, "speed_frac": _NUM}
-_TRAFFIC = {"flow": list, "density_scale": _NUM}
-_FLOW = {"route": list, "rate_vph": _NUM, "speed_mps": _NUM}
+_TRAFFIC = {"flow": _LIST, "density_scale": _NUM}
+_FLOW = {"route": _ROUTE, "rate_vph": _NUM, "speed_mps": _NUM}
 _REQUIRED_TOP = ("network", "ego")
 _REQUIRED_EGO = ("route", "start_s", "start_speed_mps", "goal_s")
-# Quantities that must be strictly positive / non-negative.
+# Quantities that must be strictly positive / non-negative / fractions.
 _POSITIVE = {"duration_s", "horizon_steps", "length_m", "width_m", "range_m", "height_m",
              "sample_spacing_m", "a_max", "d_max", "l_min", "h_min", "step_s"}
 _NON_NEGATIVE = {"start_s", "start_speed_mps", "goal_s", "pos_m", "speed_mps", "spawn_time_s",
                  "trigger_s", "rate_vph", "v_tol", "density_scale"}
+_FRACTION = {"pos_frac", "speed_frac"}
 
 
-def _check_table(table: Any, schema: dict, where: str) -> None:
-    if not isinstance(table, dict):
-        raise OccsimInputError(f"{where} must be a table")
-    for key, value in table.items():
-        path = f"{where}.{key}" if where else key
-        if key not in schema:
-            raise OccsimInputError(f"unknown key {path!r} (allowed: {', '.join(sorted(schema))})")
-        want = schema[key]
-        if want is _NUM:
-            ok = isinstance(value, _NUM) and not isinstance(value, bool)
-        elif want is int:
-            ok = isinstance(value, int) and not isinstance(value, bool)
+def _check_field(key: str, kind: str, value: Any, where: str) -> None:
+    """One value of a scenario table (checked only: the values are converted by ``build_scenario``)."""
+    if kind == _NUM:
+        if key in _FRACTION:
+            number(value, where, 0.0, 1.0)
         else:
-            ok = isinstance(value, want)
-        if not ok:
-            name = "number" if want is _NUM else want.__name__
-            raise OccsimInputError(f"{path} must be a {name}, got {value!r}")
-        if key in _POSITIVE and not value > 0:
-            raise OccsimInputError(f"{path} must be > 0, got {value!r}")
-        if key in _NON_NEGATIVE and value < 0:
-            raise OccsimInputError(f"{path} must be >= 0, got {value!r}")
-        if key == "route" and (not value or not all(isinstance(e, str) for e in value)):
-            raise OccsimInputError(f"{path} must be a non-empty list of edge ids")
+            number(value, where, 0.0 if key in _POSITIVE | _NON_NEGATIVE else None, open_lo=key in _POSITIVE)
+    elif kind == _INT:
+        integer(value, where, 1 if key in _POSITIVE else None)
+    elif kind == _STR:
+        string(value, where)
+    elif kind == _LIST:
+        array(value, where)
+    elif kind == _TABLE:
+        table(value, where)
+    else:
+        strings(value, where, "edge ids")
+
+
+def _check_table(raw: Any, schema: dict, where: str) -> None:
+    check_keys(raw, schema, where)
+    for key, value in raw.items():
+        _check_field(key, schema[key], value, f"{where}.{key}" if where else key)
 
 
 def _check_items(items: list, schema: dict, where: str) -> None:
@@ -73,13 +75,9 @@ def _check_items(items: list, schema: dict, where: str) -> None:
 def validate_raw(raw: dict) -> None:
     """Structural validation: known keys, types, signs."""
     _check_table(raw, _TOP, "")
-    for key in _REQUIRED_TOP:
-        if key not in raw:
-            raise OccsimInputError(f"missing required key {key!r}")
+    require(raw, _REQUIRED_TOP)
     _check_table(raw["ego"], _EGO, "ego")
-    for key in _REQUIRED_EGO:
-        if key not in raw["ego"]:
-            raise OccsimInputError(f"missing required key 'ego.{key}'")
+    require(raw["ego"], _REQUIRED_EGO, "ego")
     for key, schema in (("sensor", _SENSOR), ("odd", _ODD), ("planner", _PLANNER), ("traffic", _TRAFFIC)):
         if key in raw:
             _check_table(raw[key], schema, key)
@@ -88,74 +86,16 @@ def validate_raw(raw: dict) -> None:
             _check_items(raw[key], schema, key)
     _check_items(raw.get("traffic", {}).get("flow", []), _FLOW, "traffic.flow")
     for i, p in enumerate(raw.get("pursuer", [])):
-        needed = ("lane", "route") if "pos_frac" in p else ("lane", "pos_m", "speed_mps", "route")
-        for key in needed:
-            if key not in p:
-                raise OccsimInputError(f"missing required key 'pursuer.{i}.{key}'")
-        if "behaviour" in p and p["behaviour"] not in {b.value for b in Behaviour}:
-            raise OccsimInputError(f"pursuer.{i}.behaviour must be one of "
-                                   f"{', '.join(b.value for b in Behaviour)}, got {p['behaviour']!r}")
-        for key in ("pos_frac", "speed_frac"):
-            if key in p and not 0.0 <= p[key] <= 1.0:
-                raise OccsimInputError(f"pursuer.{i}.{key} must be in [0, 1], got {p[key]!r}")
+        # a pursuer placed by fractions of its hidden interval needs no absolute position
+        require(p, ("lane", "route") if "pos_frac" in p else ("lane", "pos_m", "speed_mps", "route"), f"pursuer.{i}")
+        if "behaviour" in p:
+            choice(p["behaviour"], f"pursuer.{i}.behaviour", Behaviour)
     for i, p in enumerate(raw.get("parked", [])):
-        for key in ("lane", "pos_m"):
-            if key not in p:
-                raise OccsimInputError(f"missing required key 'parked.{i}.{key}'")
+        require(p, ("lane", "pos_m"), f"parked.{i}")
     for i, v in enumerate(raw.get("vehicle", [])):
-        for key in ("route", "pos_m", "speed_mps"):
-            if key not in v:
-                raise OccsimInputError(f"missing required key 'vehicle.{i}.{key}'")
+        require(v, ("route", "pos_m", "speed_mps"), f"vehicle.{i}")
     for i, f in enumerate(raw.get("traffic", {}).get("flow", [])):
-        for key in ("route", "rate_vph"):
-            if key not in f:
-                raise OccsimInputError(f"missing required key 'traffic.flow.{i}.{key}'")
-
-
-def parse_value(text: str) -> Any:
-    """A ``--set`` value: a TOML literal (number, bool, string, list) or else a bare string."""
-    try:
-        return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
-        return text
-
-
-def apply_override(raw: dict, key: str, value: Any) -> None:
-    """Set ``a.b.0.c = value`` in the raw table; list items are addressed by index."""
-    parts = key.split(".")
-    if not all(parts):
-        raise OccsimInputError(f"bad override key {key!r}")
-    node: Any = raw
-    for i, part in enumerate(parts[:-1]):
-        nxt_is_index = parts[i + 1].isdigit()
-        if isinstance(node, list):
-            idx = int(part)
-            if idx >= len(node):
-                raise OccsimInputError(f"override {key!r}: index {idx} out of range ({len(node)} items)")
-            node = node[idx]
-        else:
-            if part not in node:
-                node[part] = [] if nxt_is_index else {}
-            node = node[part]
-    last = parts[-1]
-    if isinstance(node, list):
-        idx = int(last) if last.isdigit() else -1
-        if not 0 <= idx < len(node):
-            raise OccsimInputError(f"override {key!r}: index out of range")
-        node[idx] = value
-    else:
-        node[last] = value
-
-
-def read_toml(path: Path, what: str = "scenario") -> dict:
-    """A TOML file as a table; a missing or malformed file is a one-line input error."""
-    try:
-        with open(path, "rb") as fh:
-            return tomllib.load(fh)
-    except FileNotFoundError:
-        raise OccsimInputError(f"{what} file not found: {path}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise OccsimInputError(f"malformed TOML in {path}: {exc}") from None
+        require(f, ("route", "rate_vph"), f"traffic.flow.{i}")
 
 
 def _merge(parent: dict, child: dict) -> dict:
@@ -195,6 +135,19 @@ def resolve_raw(spec: str, base: Path | None = None, _depth: int = 0) -> tuple[d
         parent.pop("variant", None)
         raw = _merge(parent, raw)
     return raw, path, name
+
+
+def locate_scenario(spec: str, base: Path) -> str:
+    """What a batch worker loads for a scenario named in a file: the built-in name, or the
+    absolute path of a TOML file (relative paths are relative to ``base``, the naming file's folder)."""
+    if spec in catalogue.builtin_names():
+        return spec
+    path = Path(spec)
+    path = path if path.is_absolute() else (base / path).resolve()
+    if not path.is_file():
+        raise OccsimInputError(f"unknown scenario {spec!r}: not a built-in ({', '.join(catalogue.builtin_names())}) "
+                               f"and no such file {path}")
+    return str(path)
 
 
 def _network_files(network: str, base: Path) -> tuple[Path, tuple[Path, ...]]:
@@ -271,10 +224,7 @@ def load_scenario(spec: str, overrides: list[str] | tuple[str, ...] = ()) -> Sce
     raw, source, name = resolve_raw(spec)
     raw = copy.deepcopy(raw)
     for item in overrides:
-        if "=" not in item:
-            raise OccsimInputError(f"override must be key=value, got {item!r}")
-        key, value = item.split("=", 1)
-        apply_override(raw, key.strip(), parse_value(value.strip()))
+        apply_override(raw, *parse_assignment(item))
     scenario = build_scenario(raw, source, name)
     from occsim.scenarios.network_check import check_against_network
     check_against_network(scenario)

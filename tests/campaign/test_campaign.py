@@ -129,9 +129,9 @@ route = ["E0"]
 
 
 @pytest.mark.parametrize("body, message", [
-    (GOOD + "colour = 1\n", "unknown key 'colour'"),
+    (GOOD + "colour = 1\n", "unknown key 'scenario.0.lane.0.colour'"),
     (GOOD + "pos_frac = [0.9, 0.1]\n", "low 0.9 is above high 0.1"),
-    (GOOD.replace('route = ["E0"]', 'route = ["E0"]\npos_frac = [0.5, 1.5]'), "pos_frac must be a number"),
+    (GOOD.replace('route = ["E0"]', 'route = ["E0"]\npos_frac = [0.5, 1.5]'), "scenario.0.lane.0.pos_frac must be >= 0 and <= 1, got 1.5"),
     (GOOD.replace("[[scenario]]", 'planners = ["naive", "fast"]\n[[scenario]]'), "unknown planner 'fast'"),
     (GOOD.replace('name = "summit"', 'name = "summit"\nbehaviours = ["sideways"]'), "behaviours must be"),
     (GOOD.replace('name = "summit"', 'name = "summit"\nset = { "pursuer.0.lane" = "x" }'),

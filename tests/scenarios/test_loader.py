@@ -2,7 +2,8 @@ import pytest
 
 from occsim.errors import OccsimInputError
 from occsim.scenarios.catalogue import builtin_names
-from occsim.scenarios.loader import load_scenario, parse_value
+from occsim.scenarios.loader import load_scenario
+from occsim.scenarios.validation import parse_value
 from occsim.scenarios.model import Behaviour
 
 BUILTINS = ["summit", "summit_obstacle", "junction_pass", "junction_yield", "overtake_complete", "overtake_abort"]

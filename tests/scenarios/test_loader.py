@@ -2,7 +2,8 @@ import pytest
 
 from occsim.errors import OccsimInputError
 from occsim.scenarios.catalogue import builtin_names
-from occsim.scenarios.loader import load_scenario, parse_value
+from occsim.scenarios.loader import load_scenario
+from occsim.scenarios.validation import parse_value
 from occsim.scenarios.model import Behaviour
 
 BUILTINS = ["summit", "summit_obstacle", "junction_pass", "junction_yield", "overtake_complete", "overtake_abort"]
@@ -54,8 +55,8 @@ def test_bad_values_give_one_line_errors_naming_the_key(overrides, message):
 
 
 def test_a_user_scenario_file_against_a_sumocfg(tmp_path):
-    from occsim.sim.netbuild import nets_dir
-    cfg = nets_dir() / "t_junction" / "t_junction.sumocfg"
+    from occsim.scenarios.catalogue import networks_dir
+    cfg = networks_dir() / "t_junction" / "t_junction.sumocfg"
     f = tmp_path / "mine.toml"
     f.write_text(f'network = "{cfg}"\nduration_s = 5\n[ego]\nroute = ["E2J", "J2W"]\nstart_s = 20\n'
                  'start_speed_mps = 5\ngoal_s = 250\n')

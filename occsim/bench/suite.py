@@ -54,7 +54,7 @@ def bare_sumo_steps_per_s(scenario_name: str, seconds: float, seed: int = 0) -> 
         ls = h.ls
         t0 = time.perf_counter()
         for cmd in cmds:
-            h._command(cmd)
+            h.move_ego(cmd)
             ls.simulationStep()
         return n / (time.perf_counter() - t0)
 

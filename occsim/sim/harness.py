@@ -55,7 +55,9 @@ def yaw_from_sumo(angle_deg):
 class Harness:
     """Runs one scenario in SUMO. Use as a context manager; ``step`` advances 0.1 s."""
 
-    def __init__(self, scenario: Scenario, net: RoadNetwork, route: Route, seed: int = 0):
+    def __init__(self, scenario: Scenario, net: RoadNetwork, route: Route, seed: int = 0,
+                 sumo_args: tuple[str, ...] = ()):
+        """``sumo_args``: extra command-line options for SUMO (e.g. ``--fcd-output``)."""
         self.scenario = scenario
         self.net = net
         self.route = route
@@ -66,7 +68,8 @@ class Harness:
         if scenario.flows:
             routes.append(write_flow_file(scenario.flows, Path(self._tmp.name) / "flows.rou.xml",
                                           end_s=scenario.duration_s + 10.0))
-        self.session = SumoSession(scenario.net_file, scenario.additional_files, tuple(routes), seed)
+        self.session = SumoSession(scenario.net_file, scenario.additional_files, tuple(routes), seed,
+                                   extra_args=tuple(sumo_args))
         self.ls = None
         self.t0 = 0.0
         self.kinds: dict[str, VehicleKind] = {}
@@ -159,7 +162,7 @@ class Harness:
         e = self.scenario.ego
         xy = self.route.path.position(e.start_s, 0.0)
         yaw = float(self.route.path.heading(e.start_s))
-        self._command(EgoCommand(float(xy[0]), float(xy[1]), yaw, e.start_speed_mps))
+        self.move_ego(EgoCommand(float(xy[0]), float(xy[1]), yaw, e.start_speed_mps))
 
     def due_pursuers(self, t: float, in_hidden_set: bool) -> list[int]:
         """Indices of pursuers not yet spawned whose spawn time is <= ``t``, either those placed
@@ -197,7 +200,9 @@ class Harness:
             self.spawn_pursuer(i, p.pos_m, p.speed_mps)
 
     # -- stepping ---------------------------------------------------------------------------
-    def _command(self, cmd: EgoCommand) -> None:
+    def move_ego(self, cmd: EgoCommand) -> None:
+        """Place the ego for the next SUMO step (``moveToXY``) and set its speed; nothing else
+        is driven and SUMO is not stepped (``step`` does all three)."""
         half = self.scenario.ego.length_m / 2
         fx = cmd.x + half * math.cos(cmd.yaw)
         fy = cmd.y + half * math.sin(cmd.yaw)
@@ -252,7 +257,7 @@ class Harness:
         t_next = self.time + self.dt
         self._spawn_due(t_next)
         self._drive_pursuers(self.time, last)
-        self._command(cmd)
+        self.move_ego(cmd)
         self.ls.simulationStep()
         return self.snapshot()
 

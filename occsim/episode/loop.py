@@ -27,7 +27,6 @@ from occsim.episode.sensing import ObservationTracker, SensingContext, pursuer_m
 from occsim.game.closed_loop import GameContext
 from occsim.road.lane_graph import lanes_of_interest
 from occsim.planning.context import PlanningContext
-from occsim.planning.world import WorldView
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.hidden.queries import contains_vehicle, draw_state
 
@@ -122,7 +121,7 @@ def overtook(route: Route, first: Snapshot, last: Snapshot, start_s: float, end_
 
 def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                 fcd_file: Path | None = None, record_scene: bool = False,
-                observer: Callable[[WorldView, PlanningContext], None] | None = None) -> EpisodeResult:
+                observer: Callable[[Observation, PlanningContext], None] | None = None) -> EpisodeResult:
     """Run one episode. ``observer``, if given, sees what the planner sees at every planning
     tick (for figures that need the hidden set or the game, which the trace does not keep)."""
     wall0 = time.perf_counter()
@@ -168,13 +167,11 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
             if not done:
                 detected, obstacles, adversaries = tracker.update(snap, perceived.detected)
                 state = EgoState(s=state.s, l=state.l, v_lon=state.v_lon, v_lat=state.v_lat, t=snap.t)
-                world = WorldView(t=snap.t, ego=state, speed_limit=planning.speed_limit(state.s),
+                obs = Observation(t=snap.t, ego=state, speed_limit=planning.speed_limit(state.s),
                                   obstacles=obstacles, adversaries=adversaries, hidden=hidden, detected=detected,
                                   visibility=perceived.visibility)
-                obs = Observation(t=snap.t, ego=state, speed_limit=world.speed_limit,
-                                  visibility=perceived.visibility, world=world)
                 if observer is not None:
-                    observer(world, planning)
+                    observer(obs, planning)
                 t0 = time.perf_counter()
                 decision = planner.tick(obs, dt)
                 plan_ms = (time.perf_counter() - t0) * 1e3

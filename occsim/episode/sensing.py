@@ -67,8 +67,10 @@ class SensingContext:
 
 
 @dataclass(frozen=True, eq=False)
-class Perception:
-    """What the ego perceives at one tick.
+class SensorFrame:
+    """The Sense step's raw output at one tick, indexed like the snapshot's vehicles. The
+    episode loop feeds it to the vehicle tracker and the hidden set; planners never see it
+    (they receive an ``occsim.planning.base.Observation``).
 
     Attributes:
         visibility: lane-sample visibility with every vehicle as an occluder.
@@ -87,7 +89,7 @@ def _axis_points(x, y, yaw, length, spacing=0.5) -> np.ndarray:
     return np.column_stack([x + u * np.cos(yaw), y + u * np.sin(yaw)])
 
 
-def sense(ctx: SensingContext, snap: Snapshot) -> Perception:
+def sense(ctx: SensingContext, snap: Snapshot) -> SensorFrame:
     e = snap.ego
     sensor_z = float(ctx.road_z(np.array([[e.x, e.y]]), e.z)[0])
     sensor = ctx.sensor(e.x, e.y, sensor_z)
@@ -114,7 +116,7 @@ def sense(ctx: SensingContext, snap: Snapshot) -> Perception:
         occ = occ.with_vehicles(o.x[detected], o.y[detected], o.yaw[detected], o.length[detected], o.width[detected])
     vis = lane_visibility(sensor, occ, ctx.samples, ctx.terrain, ctx.h_min)
     cleared = VisibleIntervals.from_mask(ctx.sample_lane, ctx.samples.s, vis.visible | vis.occupied, len(ctx.graph))
-    return Perception(visibility=vis, detected=detected, cleared=cleared)
+    return SensorFrame(visibility=vis, detected=detected, cleared=cleared)
 
 
 def pursuer_mask(snap: Snapshot) -> np.ndarray:

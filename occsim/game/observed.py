@@ -11,7 +11,9 @@ from occsim.road.lane_graph import LaneGraph
 
 @dataclass(frozen=True, eq=False)
 class Observed:
-    """N vehicles the ego currently sees (footprint centres, SI units).
+    """The game's per-vehicle record: N vehicles the ego currently sees, as parallel arrays
+    (footprint centres, SI units). A planner's ``Observation`` holds two of them (obstacles,
+    and every detected vehicle); the game's kernels read them as they are.
 
     Prediction model (what the closed-loop game assumes of them): each vehicle keeps its
     current speed along its current lane's centreline, continuing straight past the lane's

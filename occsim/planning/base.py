@@ -9,7 +9,11 @@ from enum import Enum
 
 import numpy as np
 
+from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoLimits, EgoState
+from occsim.game.observed import Observed
+from occsim.hidden.hidden_set import HiddenSet
+from occsim.perception.visibility import LaneVisibility
 
 
 class Mode(str, Enum):
@@ -27,23 +31,37 @@ class PlannerKind(str, Enum):
 
 @dataclass(frozen=True, eq=False)
 class Observation:
-    """What the ego knows at a tick.
+    """Everything the ego knows at one tick: the one input of ``Planner.tick``.
+
+    It is built by the episode loop after the Sense step and the hidden-set update, and it
+    carries no simulator types: positions are on the lane graph of the planner's context
+    (``PlanningContext.graph``) or in the map frame, in SI units.
 
     Attributes:
-        t: time [s].
-        ego: its own Frenet state.
+        t: time [s] since the start of the episode.
+        ego: the ego's Frenet state along its route (s, l [m]; v_lon, v_lat [m/s]; t [s]).
         speed_limit: legal speed at the ego's position [m/s].
-        observed: observed vehicles (a planner-specific arrays type), or None.
-        visibility: the current field of view on the lanes of interest, or None.
-        world: the full world view (``occsim.planning.world.WorldView``), or None.
+        obstacles: the detected vehicles that are not adversaries (seen from the start, or
+            off the lanes of interest), each predicted at constant speed along its lane.
+        adversaries: detected vehicles on lanes of interest that emerged from the hidden set
+            after the start; the game treats each as a pursuer (any ODD motion from its
+            current state), positions in lane arc length [m], speeds [m/s].
+        hidden: the tracked hidden set at ``t`` (this tick's field of view applied): where an
+            undetected vehicle can be, lane intervals [m] with speed bounds [m/s].
+        detected: every detected vehicle (obstacles and adversaries) with constant-speed
+            predictions, for planners that play against no one.
+        visibility: this tick's lane-sample visibility, or None (kept for observers and
+            figures; no planner reads it).
     """
 
     t: float
     ego: EgoState
     speed_limit: float
-    observed: object = None
-    visibility: object = None
-    world: object = None
+    obstacles: Observed
+    adversaries: tuple[Pursuer, ...]
+    hidden: HiddenSet
+    detected: Observed
+    visibility: LaneVisibility | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -95,4 +113,4 @@ class Planner(abc.ABC):
 
     @abc.abstractmethod
     def tick(self, obs: Observation, dt: float) -> Decision:
-        """Decide the motion over the next ``dt`` seconds."""
+        """Decide the motion over the next ``dt`` [s] from what the ego knows now."""

@@ -16,24 +16,24 @@ from occsim.hidden.shadows import ShadowArrays
 from occsim.planning import _frs_kernels as K
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
-from occsim.planning.base import PlannerKind
+from occsim.planning.base import Observation, PlannerKind
 from occsim.planning.clearance import EdgeChecker, TICK_S, lane_penalties, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import rollout_edge
-from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
+from occsim.planning.mode_machine import ModeMachinePlanner
 from occsim.planning.plan import Plan
-from occsim.planning.world import AdversaryReach, WorldView
+from occsim.planning.threats import AdversaryReach, threat_shadows
 
 
 class FrsOccupancy:
     """The forward-reachable occupancy of every hidden vehicle and adversary at each tick of
     one search (no observation after the current one), packed per tick for the kernel."""
 
-    def __init__(self, ctx: PlanningContext, view: WorldView, n_ticks: int):
+    def __init__(self, ctx: PlanningContext, obs: Observation, n_ticks: int):
         self.ctx = ctx
-        self.view = view
-        reach = AdversaryReach(view)
-        parts = [self._ahead(threat_shadows(view, ctx, k * TICK_S, reach)) for k in range(n_ticks + 1)]
+        self.obs = obs
+        reach = AdversaryReach(obs)
+        parts = [self._ahead(threat_shadows(obs, k * TICK_S, reach)) for k in range(n_ticks + 1)]
         self.n_ticks = n_ticks
         self.tick_off = np.concatenate([[0], np.cumsum([len(p) for p in parts])]).astype(np.int64)
         self.lane = np.concatenate([p.lane for p in parts]).astype(np.int64)
@@ -50,7 +50,7 @@ class FrsOccupancy:
         if len(sh) == 0:
             return sh
         route, graph = self.ctx.route, self.ctx.graph
-        rear = self.view.ego.s - self.ctx.limits.length / 2
+        rear = self.obs.ego.s - self.ctx.limits.length / 2
         keep = np.ones(len(sh), dtype=bool)
         for m, (k, lo) in enumerate(zip(sh.lane, sh.lo)):
             lane_id = graph.lane_ids[int(k)]
@@ -112,9 +112,9 @@ class BaselinePlanner(ModeMachinePlanner):
                 return False
         return True
 
-    def verify(self, view: WorldView, nxt: EgoState) -> bool:
+    def verify(self, obs: Observation, nxt: EgoState) -> bool:
         """The next tick and full braking from it stay clear of the latest FRS."""
-        frs = FrsOccupancy(self.ctx, view, self._n_ticks(1))
+        frs = FrsOccupancy(self.ctx, obs, self._n_ticks(1))
         if not frs.clear(nxt.s, nxt.l, nxt.v_lon, nxt.v_lat, 1):
             return False
         return self._braking_clear(frs, nxt, 1)[0]
@@ -123,12 +123,12 @@ class BaselinePlanner(ModeMachinePlanner):
         brake = int(math.ceil(self.ctx.game.v_cap / -self.ctx.limits.a_lon_min / TICK_S)) + 1
         return int(round(steps * self.ctx.lattice.step_s / TICK_S)) + brake
 
-    def play_open_loop(self, view: WorldView) -> Plan | None:
+    def play_open_loop(self, obs: Observation) -> Plan | None:
         ctx = self.ctx
         dt = ctx.lattice.step_s
         n_steps = ctx.lattice.horizon_steps
-        frs = FrsOccupancy(ctx, view, self._n_ticks(n_steps))
-        edges = EdgeChecker(ctx, view)
+        frs = FrsOccupancy(ctx, obs, self._n_ticks(n_steps))
+        edges = EdgeChecker(ctx, obs)
         per_edge = int(round(dt / TICK_S))
 
         def accept(parent: Node, child: EgoState, action) -> tuple[bool, object]:
@@ -144,11 +144,11 @@ class BaselinePlanner(ModeMachinePlanner):
             # every node must keep a braking escape; without it no continuation is fail-safe
             return self._braking_clear(frs, child, tick)[0], None
 
-        res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
+        res = search(obs.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      partial(lane_penalties, ctx), max_expansions=self.max_expansions,
                      max_checks=self.max_checks,
-                     seeds=planning_seeds(ctx, view, self._previous_actions(view)),
-                     tail_room=leader_room(ctx, view), v_cap_many=ctx.speed_limits)
+                     seeds=planning_seeds(ctx, obs, self._previous_actions(obs)),
+                     tail_room=leader_room(ctx, obs), v_cap_many=ctx.speed_limits)
         self.last_info = res.info()
         # without a fail-safe ending a partial plan is not a baseline plan
         return Plan.from_search(res, dt) if res.complete else None

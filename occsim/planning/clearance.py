@@ -12,7 +12,7 @@ from occsim.game.ego import EgoState
 from occsim.planning import _clearance_kernels as K
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import rollout_edge
-from occsim.planning.world import WorldView
+from occsim.planning.base import Observation
 from occsim.road.footprint import overlaps, rectangle_corners
 
 TICK_S = 0.1
@@ -23,11 +23,11 @@ class EdgeChecker:
     """Checks edges of one search against the obstacles predicted at every 0.1 s tick
     (boxes for the whole horizon are predicted once per search)."""
 
-    def __init__(self, ctx: PlanningContext, view: WorldView):
+    def __init__(self, ctx: PlanningContext, obs: Observation):
         self.ctx = ctx
-        self.view = view
+        self.obs = obs
         n_ticks = int(round(ctx.lattice.horizon_steps * ctx.lattice.step_s / TICK_S)) + 2
-        o = view.obstacles
+        o = obs.obstacles
         self.boxes = np.zeros((n_ticks, max(len(o), 1), 4, 2))
         self.n_boxes = np.zeros(n_ticks, dtype=np.int64)
         if len(o):
@@ -45,7 +45,7 @@ class EdgeChecker:
 
     def clear(self, start: EgoState, action, end: EgoState) -> bool:
         ctx = self.ctx
-        base = int(round((start.t - self.view.t) / TICK_S))
+        base = int(round((start.t - self.obs.t) / TICK_S))
         return bool(K.edge_clear(start.s, start.l, start.v_lon, start.v_lat, float(action[0]), float(action[1]),
                                  ctx.lattice.step_s, TICK_S, base, self._path[0], self._path[1], ctx.l_lo,
                                  ctx.l_hi, ctx.grid_s0, ctx.grid_ds, self._hl, self._hw, self.boxes, self.n_boxes))
@@ -57,7 +57,7 @@ class EdgeChecker:
         i = np.clip(((pts[:, 0] - ctx.grid_s0) / ctx.grid_ds).astype(np.int64), 0, len(ctx.l_lo) - 1)
         if np.any(pts[:, 1] < ctx.l_lo[i] - 1e-6) or np.any(pts[:, 1] > ctx.l_hi[i] + 1e-6):
             return False
-        base = int(round((start.t - self.view.t) / TICK_S))
+        base = int(round((start.t - self.obs.t) / TICK_S))
         path = ctx.route.path
         for j, (s, l, v, vl) in enumerate(pts):
             t = min(base + j + 1, len(self.n_boxes) - 1)
@@ -89,12 +89,12 @@ def lane_penalties_reference(ctx: PlanningContext, s: np.ndarray, l: np.ndarray,
     return 0.05 * np.abs(a_lat) + 0.02 * np.abs(a_lon) + 0.3 * over + 0.05 * np.abs(l)
 
 
-def leader_room(ctx: PlanningContext, view: WorldView) -> Callable[[EgoState], float]:
+def leader_room(ctx: PlanningContext, obs: Observation) -> Callable[[EgoState], float]:
     """For a plan's final state: how far the ego can still get in ``LatticeSpec.tail_s`` before
     it reaches an observed vehicle ahead that it overlaps laterally (at that vehicle's
     predicted speed along the route) [m]; inf when none is ahead. A plan that closes up behind
     a slow truck at speed is worth no more than one that follows it."""
-    o = view.obstacles
+    o = obs.obstacles
     tail = ctx.lattice.tail_s
     half_len, half_w = ctx.limits.length / 2, ctx.limits.width / 2
     if len(o) == 0:

@@ -13,12 +13,12 @@ from occsim.game.ego import EgoState
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
-from occsim.planning.base import PlannerKind
+from occsim.planning.base import Observation, PlannerKind
 from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room
 from occsim.planning.context import PlanningContext
-from occsim.planning.mode_machine import ModeMachinePlanner, threat_shadows
+from occsim.planning.mode_machine import ModeMachinePlanner
 from occsim.planning.plan import Plan
-from occsim.planning.world import AdversaryReach, WorldView, merge_shadows, observed_bodies
+from occsim.planning.threats import AdversaryReach, merge_shadows, observed_bodies, threat_shadows
 
 
 class _NodeSets:
@@ -42,17 +42,17 @@ class HybridPlanner(ModeMachinePlanner):
         self.max_expansions = max_expansions
         self.max_checks = max_checks
 
-    def verify(self, view: WorldView, nxt: EgoState) -> bool:
-        tau = nxt.t - view.t
-        return plan_safe(nxt, threat_shadows(view, self.ctx, tau), view.obstacles, self.ctx.game)
+    def verify(self, obs: Observation, nxt: EgoState) -> bool:
+        tau = nxt.t - obs.t
+        return plan_safe(nxt, threat_shadows(obs, tau), obs.obstacles, self.ctx.game)
 
-    def play_open_loop(self, view: WorldView) -> Plan | None:
+    def play_open_loop(self, obs: Observation) -> Plan | None:
         ctx = self.ctx
-        t0 = view.t
+        t0 = obs.t
         dt = ctx.lattice.step_s
-        edges = EdgeChecker(ctx, view)
-        reach = AdversaryReach(view)
-        safe = PlanSafeQueries(view.obstacles, ctx.game)
+        edges = EdgeChecker(ctx, obs)
+        reach = AdversaryReach(obs)
+        safe = PlanSafeQueries(obs.obstacles, ctx.game)
 
         def adversaries_at(k: int):
             return reach.at(k * dt)
@@ -64,12 +64,12 @@ class HybridPlanner(ModeMachinePlanner):
         def occluders_at(k: int, tau: float):
             # every depth-k node has the same time (t = parent t + dt, from one root)
             if k not in occluders:
-                occluders[k] = ctx.predicted_occluders(tau, view.obstacles)
+                occluders[k] = ctx.predicted_occluders(tau, obs.obstacles)
             return occluders[k]
 
         def bodies_at(k: int):
             if k not in bodies:
-                bodies[k] = observed_bodies(view.obstacles, ctx.graph, k * dt)
+                bodies[k] = observed_bodies(obs.obstacles, ctx.graph, k * dt)
             return bodies[k]
 
         def accept(parent: Node, child: EgoState, action) -> tuple[bool, object]:
@@ -84,7 +84,7 @@ class HybridPlanner(ModeMachinePlanner):
                     sets.children = sets.prior.step(dt, bodies_at(1))
                 else:
                     tau = parent.state.t - t0
-                    cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, tau, view.obstacles,
+                    cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, tau, obs.obstacles,
                                                     occluders_at(parent.k, tau))
                     sets.children = sets.prior.observe_then_step(cleared, dt, bodies_at(parent.k + 1))
                 sets.shadows = safe.prepare(merge_shadows(sets.children.as_arrays(), adversaries_at(parent.k + 1)))
@@ -92,10 +92,10 @@ class HybridPlanner(ModeMachinePlanner):
                 return False, None
             return True, _NodeSets(sets.children)
 
-        res = search(view.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
-                     partial(lane_penalties, ctx), root_payload=_NodeSets(view.hidden),
+        res = search(obs.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
+                     partial(lane_penalties, ctx), root_payload=_NodeSets(obs.hidden),
                      max_expansions=self.max_expansions, max_checks=self.max_checks,
-                     seeds=planning_seeds(ctx, view, self._previous_actions(view)),
-                     tail_room=leader_room(ctx, view), v_cap_many=ctx.speed_limits)
+                     seeds=planning_seeds(ctx, obs, self._previous_actions(obs)),
+                     tail_room=leader_room(ctx, obs), v_cap_many=ctx.speed_limits)
         self.last_info = res.info()
         return Plan.from_search(res, dt)

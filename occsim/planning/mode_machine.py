@@ -13,24 +13,16 @@ from occsim.game.danger import Pursuer
 from occsim.game.ego import EgoState
 from occsim.game.manoeuvres import Manoeuvre
 from occsim.game.safe_set import inv_safe_state
-from occsim.hidden.shadows import ShadowArrays
 from occsim.planning.base import Decision, Mode, Observation, Planner
 from occsim.planning.context import PlanningContext
 from occsim.planning.plan import Plan, follow, remaining_actions
-from occsim.planning.world import AdversaryReach, WorldView, merge_shadows
+from occsim.planning.threats import threat_shadows
 
 
-def threat_shadows(view: WorldView, ctx: PlanningContext, tau: float, reach: AdversaryReach | None = None) -> ShadowArrays:
-    """Hidden set ``tau`` [s] ahead with no further observation, plus every adversary's reach."""
-    hidden = view.hidden.propagate(tau) if tau > 0 else view.hidden
-    reach = reach if reach is not None else AdversaryReach(view)
-    return merge_shadows(hidden.as_arrays(), reach.at(tau))
-
-
-def nearest_adversary(view: WorldView) -> Pursuer | None:
-    if not view.adversaries:
+def nearest_adversary(obs: Observation) -> Pursuer | None:
+    if not obs.adversaries:
         return None
-    return view.adversaries[0]
+    return obs.adversaries[0]
 
 
 class ModeMachinePlanner(Planner):
@@ -47,18 +39,18 @@ class ModeMachinePlanner(Planner):
         # the escape manoeuvre committed to in ClosedLoop and the state it started from
         self.escape: tuple[Manoeuvre, EgoState] | None = None
 
-    def _previous_actions(self, view: WorldView) -> list[tuple[float, float]] | None:
-        return remaining_actions(self.plan, view.t)
+    def _previous_actions(self, obs: Observation) -> list[tuple[float, float]] | None:
+        return remaining_actions(self.plan, obs.t)
 
     @abc.abstractmethod
-    def play_open_loop(self, view: WorldView) -> Plan | None:
+    def play_open_loop(self, obs: Observation) -> Plan | None:
         """A new plan from the current state, or None when the search finds none."""
 
     @abc.abstractmethod
-    def verify(self, view: WorldView, nxt: EgoState) -> bool:
+    def verify(self, obs: Observation, nxt: EgoState) -> bool:
         """Whether moving to ``nxt`` (one tick ahead) keeps the planner's safety guarantee."""
 
-    def _closed_loop(self, view: WorldView, dt: float) -> tuple[EgoState, float, float, bool]:
+    def _closed_loop(self, obs: Observation, dt: float) -> tuple[EgoState, float, float, bool]:
         """PlayClosedLoop for one tick. A manoeuvre proven to escape is committed to: the
         family is not closed under time shifts (from a state part-way along a manoeuvre its
         own continuation may no longer be a member, e.g. a hard stop still re-centring hits
@@ -66,43 +58,42 @@ class ModeMachinePlanner(Planner):
         escape. A fresh choice replaces the committed one only when it is itself proven;
         staying committed is sound because new observations only remove pursuer states."""
         ctx = self.ctx
-        shadows = threat_shadows(view, ctx, 0.0)
-        verdict = closed_loop_verdicts(view.ego, nearest_adversary(view), shadows, view.obstacles, ctx.game)
+        shadows = threat_shadows(obs, 0.0)
+        verdict = closed_loop_verdicts(obs.ego, nearest_adversary(obs), shadows, obs.obstacles, ctx.game)
         if verdict.safe or self.escape is None:
-            m, start = verdict.manoeuvre, view.ego
+            m, start = verdict.manoeuvre, obs.ego
             if verdict.safe:
                 self.escape = (m, start)
             safe = verdict.safe
         else:
             m, start = self.escape
             safe = True
-        s, l, v, vl = m.states(start, np.array([view.t + dt - start.t]))
-        nxt = EgoState(s=float(s[0]), l=float(l[0]), v_lon=float(v[0]), v_lat=float(vl[0]), t=view.ego.t + dt)
-        a_lon = (nxt.v_lon - view.ego.v_lon) / dt
-        a_lat = (nxt.v_lat - view.ego.v_lat) / dt
+        s, l, v, vl = m.states(start, np.array([obs.t + dt - start.t]))
+        nxt = EgoState(s=float(s[0]), l=float(l[0]), v_lon=float(v[0]), v_lat=float(vl[0]), t=obs.ego.t + dt)
+        a_lon = (nxt.v_lon - obs.ego.v_lon) / dt
+        a_lat = (nxt.v_lat - obs.ego.v_lat) / dt
         return nxt, a_lon, a_lat, safe
 
     def tick(self, obs: Observation, dt: float) -> Decision:
-        view: WorldView = obs.world
         info: dict = {}
         if self.mode is Mode.OPEN_LOOP:
-            if view.t >= self.t_replan - 1e-9 or self.plan is None:
-                new = self.play_open_loop(view)
+            if obs.t >= self.t_replan - 1e-9 or self.plan is None:
+                new = self.play_open_loop(obs)
                 info.update(self.last_info)
                 if new is not None and len(new) > 0:
                     self.plan = new
-                self.t_replan = view.t + self.ctx.lattice.step_s
-            step = follow(self.plan, view.ego, dt, self.ctx.speed_limit(view.ego.s)) if self.plan else None
-            if step is not None and self.verify(view, step[0]):
+                self.t_replan = obs.t + self.ctx.lattice.step_s
+            step = follow(self.plan, obs.ego, dt, self.ctx.speed_limit(obs.ego.s)) if self.plan else None
+            if step is not None and self.verify(obs, step[0]):
                 nxt, a_lon, a_lat = step
                 return Decision(next_state=nxt, a_lon=a_lon, a_lat=a_lat, mode=Mode.OPEN_LOOP,
                                 plan=self.plan.waypoints(), info=info)
             self.mode = Mode.CLOSED_LOOP
             self.plan = None
             self.escape = None
-        nxt, a_lon, a_lat, safe = self._closed_loop(view, dt)
+        nxt, a_lon, a_lat, safe = self._closed_loop(obs, dt)
         info["closed_loop_safe"] = safe
-        if inv_safe_state(nxt, view.obstacles, self.ctx.game):
+        if inv_safe_state(nxt, obs.obstacles, self.ctx.game):
             self.mode = Mode.OPEN_LOOP
             self.t_replan = -np.inf
             self.escape = None

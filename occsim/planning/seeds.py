@@ -15,7 +15,7 @@ import numpy as np
 from occsim.game.ego import EgoState
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import LatticeSpec, lat_step, lon_step
-from occsim.planning.world import WorldView
+from occsim.planning.base import Observation
 
 Actions = list[tuple[float, float]]
 
@@ -142,9 +142,9 @@ def lane_centres(ctx: PlanningContext, s: float) -> list[float]:
     return [float(cross.centre[i, b]) for b in range(int(cross.n_band[i]))]
 
 
-def planning_seeds(ctx: PlanningContext, view: WorldView, previous: Actions | None) -> list[Actions]:
+def planning_seeds(ctx: PlanningContext, obs: Observation, previous: Actions | None) -> list[Actions]:
     spec = ctx.lattice
-    ego = view.ego
+    ego = obs.ego
     centres = lane_centres(ctx, ego.s)
     others = [c for c in centres if abs(c - ego.l) > 1.0]
     return (constant_seeds(spec, previous)

@@ -73,15 +73,15 @@ def capture(scenario: Scenario, planner: PlannerKind, times: tuple[float, ...], 
     wanted = sorted(times)
     kept: list[GameMoment] = []
 
-    def observe(world, planning) -> None:
-        if len(kept) < len(wanted) and world.t >= wanted[len(kept)] - 1e-6:
+    def observe(obs, planning) -> None:
+        if len(kept) < len(wanted) and obs.t >= wanted[len(kept)] - 1e-6:
             game = planning.game
-            sh = world.hidden.as_arrays()
+            sh = obs.hidden.as_arrays()
             ids = game.graph.lane_ids
             hidden = tuple((ids[int(k)], float(lo), float(hi)) for k, lo, hi in zip(sh.lane, sh.lo, sh.hi))
-            danger = {ids[k]: danger_intervals(world.ego, world.obstacles, game, k)
+            danger = {ids[k]: danger_intervals(obs.ego, obs.obstacles, game, k)
                       for k in sorted(set(int(x) for x in sh.lane))}
-            kept.append(GameMoment(t=world.t, ego=world.ego, hidden=hidden, obstacles=world.obstacles, danger=danger))
+            kept.append(GameMoment(t=obs.t, ego=obs.ego, hidden=hidden, obstacles=obs.obstacles, danger=danger))
 
     result = run_episode(scenario, planner, seed=seed, record_scene=True, observer=observe)
     return kept, result.trace, result.scene

@@ -29,7 +29,7 @@ def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road(
     from occsim.perception.occluders import Occluders
     from occsim.planning.clearance import EdgeChecker
     from occsim.planning.context import PlanningContext
-    from occsim.planning.world import WorldView
+    from occsim.planning.base import Observation
     from occsim.road.route import build_route
     from occsim.road.sumo_net import load_network
     from occsim.road.lane_graph import lanes_of_interest
@@ -51,7 +51,7 @@ def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road(
         ego = EgoState(s=float(rng.uniform(60, 160)), l=float(rng.choice([0.0, 1.0, 3.5])),
                        v_lon=float(rng.uniform(0, 20)), v_lat=float(rng.choice([-1.0, 0.0, 1.0])), t=0.0)
         hidden = HiddenSet.initial(graph, VisibleIntervals.nothing(graph), 0.0, ODD())
-        view = WorldView(t=0.0, ego=ego, speed_limit=20.0, obstacles=obs, adversaries=(), hidden=hidden, detected=obs)
+        view = Observation(t=0.0, ego=ego, speed_limit=20.0, obstacles=obs, adversaries=(), hidden=hidden, detected=obs)
         ec = EdgeChecker(ctx, view)
         for a in ctx.actions[rng.choice(len(ctx.actions), 5, replace=False)]:
             start = EgoState(s=ego.s, l=ego.l, v_lon=ego.v_lon, v_lat=ego.v_lat, t=0.5 * int(rng.integers(0, 3)))

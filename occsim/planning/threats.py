@@ -1,44 +1,17 @@
-"""What a planner knows at one tick: its own state, the observed vehicles split into
-obstacles (constant-speed predictions) and adversaries (vehicles that emerged from the hidden
-set and are played against as detected pursuers), and the tracked hidden set."""
+"""What an observation implies ahead in time, for the planners' safety checks: where hidden
+vehicles and adversaries can be ``tau`` seconds on (with no further observation), and the
+road the observed vehicles' predicted bodies keep free of hidden ones."""
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
 from occsim.game.danger import Pursuer
-from occsim.game.ego import EgoState
-from occsim.hidden.hidden_set import HiddenSet, VisibleIntervals
-from occsim.road.lane_graph import LaneGraph
 from occsim.game.observed import Observed
+from occsim.hidden.hidden_set import VisibleIntervals
 from occsim.hidden.shadows import ShadowArrays
-
-
-@dataclass(frozen=True, eq=False)
-class WorldView:
-    """Attributes:
-        t: time [s].
-        ego: the ego's Frenet state.
-        speed_limit: legal speed at the ego [m/s].
-        obstacles: observed vehicles with constant-speed predictions.
-        adversaries: detected vehicles on lanes of interest that emerged from the hidden set;
-            the game treats each as a pursuer (any ODD motion from its current state).
-        hidden: the tracked hidden set at ``t`` (this tick's observation applied).
-        detected: every detected vehicle (obstacles and adversaries) with constant-speed
-            predictions, for planners that play against no one.
-        visibility: this tick's lane-sample visibility (for traces and figures).
-    """
-
-    t: float
-    ego: EgoState
-    speed_limit: float
-    obstacles: Observed
-    adversaries: tuple[Pursuer, ...]
-    hidden: HiddenSet
-    detected: Observed
-    visibility: object = None
+from occsim.planning.base import Observation
+from occsim.road.lane_graph import LaneGraph
 
 
 def adversaries_now(adversaries: tuple[Pursuer, ...]) -> ShadowArrays:
@@ -56,8 +29,8 @@ class AdversaryReach:
     set of their own, propagated by the hidden-set kernel (so the reach flows into successor
     lanes through junctions like any hidden vehicle's; they may stop but never reverse)."""
 
-    def __init__(self, view: WorldView):
-        self._now = view.hidden.emptied().insert(adversaries_now(view.adversaries)) if view.adversaries else None
+    def __init__(self, obs: Observation):
+        self._now = obs.hidden.emptied().insert(adversaries_now(obs.adversaries)) if obs.adversaries else None
         self._at: dict[int, ShadowArrays] = {}
 
     def at(self, tau: float) -> ShadowArrays:
@@ -79,6 +52,13 @@ def merge_shadows(a: ShadowArrays, b: ShadowArrays) -> ShadowArrays:
     return ShadowArrays(lane=np.concatenate([a.lane, b.lane]), lo=np.concatenate([a.lo, b.lo]),
                         hi=np.concatenate([a.hi, b.hi]), v_hi=np.concatenate([a.v_hi, b.v_hi]),
                         open_rear=np.concatenate([a.open_rear, b.open_rear]))
+
+
+def threat_shadows(obs: Observation, tau: float, reach: AdversaryReach | None = None) -> ShadowArrays:
+    """Hidden set ``tau`` [s] ahead with no further observation, plus every adversary's reach."""
+    hidden = obs.hidden.propagate(tau) if tau > 0 else obs.hidden
+    reach = reach if reach is not None else AdversaryReach(obs)
+    return merge_shadows(hidden.as_arrays(), reach.at(tau))
 
 
 def observed_bodies(obstacles: Observed, graph: LaneGraph, tau: float) -> VisibleIntervals:

@@ -23,6 +23,7 @@ from occsim.sim.harness import EgoCommand, Harness
 from occsim.sim.snapshot import Snapshot, VehicleKind
 from occsim.episode.metrics import summarise
 from occsim.episode.scene import SCENE_COLUMNS, scene_records
+from occsim.episode.trace import TraceRow, trace_frame
 from occsim.episode.sensing import ObservationTracker, SensingContext, pursuer_mask, sense
 from occsim.game.closed_loop import GameContext
 from occsim.road.lane_graph import lanes_of_interest
@@ -30,16 +31,11 @@ from occsim.planning.context import PlanningContext
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.hidden.queries import contains_vehicle, draw_state
 
-TRACE_COLUMNS = ["t", "s", "l", "x", "y", "yaw", "v_lon", "v_lat", "a_lon", "a_lat", "mode", "plan_ms",
-                 "visible_fraction", "hidden_len_m", "pursuer_visible", "gap_to_pursuer_m", "collided",
-                 "collision_with", "sumo_collision", "replanned", "nodes_expanded", "plan"]
-
-
 @dataclass(frozen=True, eq=False)
 class EpisodeResult:
     """Attributes:
         summary: the flat summary object (summary.json).
-        trace: one row per tick (trace.parquet).
+        trace: one row per tick (trace.parquet, columns ``trace.TRACE_COLUMNS``).
         scene: with ``record_scene``, one row per tick and other vehicle (columns
             ``scene.SCENE_COLUMNS``: poses for bird's-eye animations); otherwise None.
     """
@@ -129,7 +125,7 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
     route = build_route(net, scenario.ego.route)
     limits = EgoLimits(length=scenario.ego.length_m, width=scenario.ego.width_m)
     state = EgoState(s=scenario.ego.start_s, l=0.0, v_lon=scenario.ego.start_speed_mps)
-    rows = []
+    rows: list[TraceRow] = []
     scene_rows: list[tuple] = []
     extra = ("--fcd-output", str(fcd_file)) if fcd_file else ()
     harness = Harness(scenario, net, route, seed=seed)
@@ -177,17 +173,17 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                 plan_ms = (time.perf_counter() - t0) * 1e3
                 mode = decision.mode.value
             replanned = decision is not None and "nodes_expanded" in decision.info
-            # each row: the state at t and the decision taken at t (accelerations applied from t
-            # on, the mode, the planner's time and, on replanning ticks, the plan flattened as
-            # t, s, l, v_lon, v_lat per waypoint)
-            rows.append((snap.t, state.s, state.l, snap.ego.x, snap.ego.y, snap.ego.yaw, state.v_lon, state.v_lat,
-                         decision.a_lon if decision else 0.0, decision.a_lat if decision else 0.0, mode, plan_ms,
-                         perceived.visibility.visible_fraction, hidden.total_length(),
-                         bool((perceived.detected & pursuer).any()), gap, bool(hit.any()),
-                         ",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
-                         bool(snap.sumo_collisions), replanned,
-                         int(decision.info.get("nodes_expanded", 0)) if decision else 0,
-                         decision.plan.ravel().tolist() if replanned else []))
+            rows.append(TraceRow(
+                t=snap.t, s=state.s, l=state.l, x=snap.ego.x, y=snap.ego.y, yaw=snap.ego.yaw, v_lon=state.v_lon,
+                v_lat=state.v_lat, a_lon=decision.a_lon if decision else 0.0,
+                a_lat=decision.a_lat if decision else 0.0, mode=mode, plan_ms=plan_ms,
+                visible_fraction=perceived.visibility.visible_fraction, hidden_len_m=hidden.total_length(),
+                pursuer_visible=bool((perceived.detected & pursuer).any()), gap_to_pursuer_m=gap,
+                collided=bool(hit.any()),
+                collision_with=",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
+                sumo_collision=bool(snap.sumo_collisions), replanned=replanned,
+                nodes_expanded=int(decision.info.get("nodes_expanded", 0)) if decision else 0,
+                plan=decision.plan.ravel().tolist() if replanned else []))
             if done:
                 break
             state = decision.next_state
@@ -220,7 +216,7 @@ def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                 hidden = before.observe(perceived.cleared)
             else:
                 hidden = hidden.step(dt, perceived.cleared)
-    trace = pd.DataFrame.from_records(rows, columns=TRACE_COLUMNS)
+    trace = trace_frame(rows)
     summary = {"scenario": scenario.name, "variant": scenario.variant, "planner": planner_kind.value,
                "seed": int(seed)}
     summary.update(summarise(trace, start_s=scenario.ego.start_s, goal_s=scenario.ego.goal_s,

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from occsim.cli import main
-from occsim.episode.loop import TRACE_COLUMNS
+from occsim.episode.trace import TRACE_COLUMNS
 
 SUMMARY_FIELDS = ["scenario", "variant", "planner", "seed", "sim_time_s", "ticks", "progress_m", "goal_reached",
                   "time_to_goal_s", "mean_speed_mps", "min_speed_mps", "max_speed_mps", "collided",

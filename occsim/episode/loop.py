@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import time
-from functools import lru_cache
 from dataclasses import dataclass
 from typing import Callable
 from pathlib import Path
@@ -12,24 +11,24 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from occsim.game.ego import EgoLimits, EgoState
-from occsim.planning.base import Observation, PlannerKind
+from occsim.episode.metrics import summarise
+from occsim.episode.scene import SCENE_COLUMNS, scene_records
+from occsim.episode.sensing import ObservationTracker, SensorFrame, pursuer_mask, sense
+from occsim.episode.setup import EpisodeContext
+from occsim.episode.trace import TraceRow, trace_frame
+from occsim.game.ego import EgoState
+from occsim.hidden.hidden_set import HiddenSet
+from occsim.planning.base import Decision, Observation, Planner, PlannerKind
+from occsim.planning.context import PlanningContext
 from occsim.planning.registry import make_planner
+from occsim.road.footprint import gaps, overlaps, rectangle_corners
 from occsim.road.route import Route, build_route
 from occsim.scenarios.model import Scenario
 from occsim.scenarios.network_check import cached_network
-from occsim.road.footprint import gaps, overlaps, rectangle_corners
 from occsim.sim.harness import EgoCommand, Harness
 from occsim.sim.snapshot import Snapshot, VehicleKind
-from occsim.episode.metrics import summarise
-from occsim.episode.scene import SCENE_COLUMNS, scene_records
-from occsim.episode.trace import TraceRow, trace_frame
-from occsim.episode.sensing import ObservationTracker, SensingContext, pursuer_mask, sense
-from occsim.game.closed_loop import GameContext
-from occsim.road.lane_graph import lanes_of_interest
-from occsim.planning.context import PlanningContext
-from occsim.hidden.hidden_set import HiddenSet
-from occsim.hidden.queries import contains_vehicle, draw_state
+from occsim.sim.spawning import placed_admissible, spawn_from_hidden_set
+
 
 @dataclass(frozen=True, eq=False)
 class EpisodeResult:
@@ -43,11 +42,6 @@ class EpisodeResult:
     summary: dict
     trace: pd.DataFrame
     scene: pd.DataFrame | None = None
-
-
-def route_speed_limit(route: Route, net, s: float) -> float:
-    lane_id, _ = route.lane_at(s)
-    return net.lane(lane_id).speed_limit
 
 
 def ego_command(route: Route, state: EgoState) -> EgoCommand:
@@ -81,15 +75,6 @@ def _contacts(snap: Snapshot, ego_len: float, ego_w: float) -> tuple[np.ndarray,
     return ego, rects, overlaps(ego, rects)
 
 
-@lru_cache(maxsize=4)
-def _game_context(net_file: Path, edges: tuple[str, ...], odd, limits) -> GameContext:
-    """The closed-loop game's tables depend only on these; a worker process running many
-    episodes of one scenario family builds them once."""
-    net = cached_network(net_file)
-    route = build_route(net, edges)
-    return GameContext.build(net, route, lanes_of_interest(net, route), odd=odd, limits=limits)
-
-
 def _scripted_route_s(route: Route, snap: Snapshot) -> dict[str, float]:
     """Route arc length of the centre of every scripted vehicle on the route corridor."""
     out = {}
@@ -115,121 +100,139 @@ def overtook(route: Route, first: Snapshot, last: Snapshot, start_s: float, end_
     return bool(passed and abs(end_l) <= lane_half_free)
 
 
+Observer = Callable[[Observation, PlanningContext], None]
+
+
+class _Episode:
+    """The running state of one episode between ticks: the last snapshot and sensor frame,
+    the ego's state, the tracked hidden set, and what is logged."""
+
+    def __init__(self, ctx: EpisodeContext, harness: Harness, planner: Planner, record_scene: bool,
+                 observer: Observer | None):
+        self.ctx, self.h, self.planner = ctx, harness, planner
+        self.record_scene, self.observer = record_scene, observer
+        sc = ctx.scenario
+        self.state = EgoState(s=sc.ego.start_s, l=0.0, v_lon=sc.ego.start_speed_mps)
+        self.snap = self.first_snap = harness.snapshot()
+        self.tracker = ObservationTracker(ctx.sensing, ctx.net)
+        self.frame: SensorFrame = sense(ctx.sensing, self.snap)
+        self.hidden = HiddenSet.initial(ctx.sensing.graph, self.frame.cleared, self.snap.t, sc.odd)
+        # a pursuer present from t = 0 is admissible wherever it is: nothing was known before
+        self.admissible: dict[int, bool] = {i: True for i in harness.spawn_states}
+        self.mode = "open_loop"
+        self.rows: list[TraceRow] = []
+        self.scene_rows: list[tuple] = []
+        self.sumo_partners: set[str] = set()
+
+    def run(self) -> None:
+        """Tick until the scenario's duration, the goal or the route's end."""
+        route, limits = self.ctx.route, self.ctx.limits
+        while True:
+            sc = self.ctx.scenario
+            done = self.snap.t >= sc.duration_s - 1e-9 or self.state.s >= sc.ego.goal_s
+            decision, plan_ms = (None, 0.0) if done else self._decide()
+            self._record(decision, plan_ms)
+            if done:
+                break
+            self.state = decision.next_state
+            if self.state.s >= route.length - limits.length:
+                break  # the route ends: nothing more to drive
+            self._advance()
+
+    def _decide(self) -> tuple[Decision, float]:
+        """This tick's observation (the tracker's split of the detected vehicles, the hidden
+        set) and the planner's decision on it, with the planner's wall time [ms]."""
+        snap, s = self.snap, self.state
+        detected, obstacles, adversaries = self.tracker.update(snap, self.frame.detected)
+        self.state = EgoState(s=s.s, l=s.l, v_lon=s.v_lon, v_lat=s.v_lat, t=snap.t)
+        obs = Observation(t=snap.t, ego=self.state, speed_limit=self.ctx.planning.speed_limit(self.state.s),
+                          obstacles=obstacles, adversaries=adversaries, hidden=self.hidden, detected=detected,
+                          visibility=self.frame.visibility)
+        if self.observer is not None:
+            self.observer(obs, self.ctx.planning)
+        t0 = time.perf_counter()
+        decision = self.planner.tick(obs, self.h.dt)
+        plan_ms = (time.perf_counter() - t0) * 1e3
+        self.mode = decision.mode.value
+        return decision, plan_ms
+
+    def _record(self, decision: Decision | None, plan_ms: float) -> None:
+        """The trace row of this tick: the state at t and the decision taken at t."""
+        snap, state, limits = self.snap, self.state, self.ctx.limits
+        ego_c, rects, hit = _contacts(snap, limits.length, limits.width)
+        pursuer = pursuer_mask(snap)
+        gap = float(np.min(gaps(ego_c, rects[pursuer]))) if pursuer.any() else float("nan")
+        self.sumo_partners.update(snap.sumo_collisions)
+        if self.record_scene:
+            self.scene_rows.extend(scene_records(snap))
+        replanned = decision is not None and "nodes_expanded" in decision.info
+        self.rows.append(TraceRow(
+            t=snap.t, s=state.s, l=state.l, x=snap.ego.x, y=snap.ego.y, yaw=snap.ego.yaw, v_lon=state.v_lon,
+            v_lat=state.v_lat, a_lon=decision.a_lon if decision else 0.0,
+            a_lat=decision.a_lat if decision else 0.0, mode=self.mode, plan_ms=plan_ms,
+            visible_fraction=self.frame.visibility.visible_fraction, hidden_len_m=self.hidden.total_length(),
+            pursuer_visible=bool((self.frame.detected & pursuer).any()), gap_to_pursuer_m=gap,
+            collided=bool(hit.any()),
+            collision_with=",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
+            sumo_collision=bool(snap.sumo_collisions), replanned=replanned,
+            nodes_expanded=int(decision.info.get("nodes_expanded", 0)) if decision else 0,
+            plan=decision.plan.ravel().tolist() if replanned else []))
+
+    def _advance(self) -> None:
+        """Spawn the pursuers due, step SUMO with the ego's next state, sense, and bring the
+        hidden set to the new time."""
+        h, dt, graph = self.h, self.h.dt, self.ctx.sensing.graph
+        t_next = self.snap.t + dt
+        for i in spawn_from_hidden_set(h, t_next, lambda: self.hidden.propagate(dt), graph):
+            self.admissible[i] = True
+        fixed = h.due_pursuers(t_next, in_hidden_set=False)
+        self.snap = h.step(ego_command(self.ctx.route, self.state), self.snap)
+        self.frame = sense(self.ctx.sensing, self.snap)
+        now_seen = {self.snap.others.ids[k] for k in np.flatnonzero(self.frame.detected)}
+        lost = self.tracker.lost(now_seen, dt, self.ctx.scenario.odd, self.ctx.planning.game.lane_vmax)
+        if fixed or len(lost):
+            # the scripted pursuers entering now are judged against the set before this
+            # step's observation (which may see them)
+            before = self.hidden.propagate(dt).insert(lost)
+            for i in fixed:
+                self.admissible[i] = placed_admissible(h, i, before, graph)
+            self.hidden = before.observe(self.frame.cleared)
+        else:
+            self.hidden = self.hidden.step(dt, self.frame.cleared)
+
+    def summary(self, planner_kind: PlannerKind, seed: int, trace: pd.DataFrame) -> dict:
+        ctx, sc, state = self.ctx, self.ctx.scenario, self.state
+        route, net, limits = ctx.route, ctx.net, ctx.limits
+        summary = {"scenario": sc.name, "variant": sc.variant, "planner": planner_kind.value, "seed": int(seed)}
+        lane_half_free = (net.lane(route.lane_at(state.s)[0]).width - limits.width) / 2
+        summary.update(summarise(trace, start_s=sc.ego.start_s, goal_s=sc.ego.goal_s,
+                                 junction_s=first_junction_s(route, net), crest_s=crest_s(route),
+                                 ego_length=limits.length,
+                                 overtaken=overtook(route, self.first_snap, self.snap, sc.ego.start_s, state.s,
+                                                    state.l, limits.length, lane_half_free)))
+        hit_ids = [c for c in trace["collision_with"] if c]
+        summary["collision_with"] = hit_ids[0] if hit_ids else ""
+        summary["sumo_collisions"] = len(self.sumo_partners)
+        summary["pursuers_spawned"] = len(self.admissible)
+        summary["pursuer_admissible"] = all(self.admissible.values()) if self.admissible else None
+        return summary
+
+
 def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
                 fcd_file: Path | None = None, record_scene: bool = False,
-                observer: Callable[[Observation, PlanningContext], None] | None = None) -> EpisodeResult:
+                observer: Observer | None = None) -> EpisodeResult:
     """Run one episode. ``observer``, if given, sees what the planner sees at every planning
     tick (for figures that need the hidden set or the game, which the trace does not keep)."""
     wall0 = time.perf_counter()
     net = cached_network(scenario.net_file)
     route = build_route(net, scenario.ego.route)
-    limits = EgoLimits(length=scenario.ego.length_m, width=scenario.ego.width_m)
-    state = EgoState(s=scenario.ego.start_s, l=0.0, v_lon=scenario.ego.start_speed_mps)
-    rows: list[TraceRow] = []
-    scene_rows: list[tuple] = []
-    extra = ("--fcd-output", str(fcd_file)) if fcd_file else ()
-    harness = Harness(scenario, net, route, seed=seed)
-    harness.session.extra_args = extra
-    sumo_partners: set[str] = set()
-    with harness as h:
-        snap = h.snapshot()
-        first_snap = snap
-        game = _game_context(scenario.net_file, tuple(scenario.ego.route), scenario.odd, limits)
-        sensing = SensingContext.build(scenario, net, route, h.static_polygons(), graph=game.graph)
-        planning = PlanningContext.build(net, route, sensing.graph, odd=scenario.odd, limits=limits,
-                                         horizon_steps=scenario.planner.horizon_steps,
-                                         step_s=scenario.planner.step_s, statics=sensing.statics,
-                                         terrain=sensing.terrain, sensor_height=scenario.sensor.height_m,
-                                         sensor_range=scenario.sensor.range_m,
-                                         game=game)
-        planner = make_planner(planner_kind, planning)
-        tracker = ObservationTracker(sensing, net)
-        perceived = sense(sensing, snap)
-        hidden = HiddenSet.initial(sensing.graph, perceived.cleared, snap.t, scenario.odd)
-        # a pursuer present from t = 0 is admissible wherever it is: nothing was known before
-        admissible: dict[int, bool] = {i: True for i in h.spawn_states}
-        dt = h.dt
-        mode = "open_loop"
-        while True:
-            ego_c, rects, hit = _contacts(snap, limits.length, limits.width)
-            pursuer = pursuer_mask(snap)
-            gap = float(np.min(gaps(ego_c, rects[pursuer]))) if pursuer.any() else float("nan")
-            sumo_partners.update(snap.sumo_collisions)
-            if record_scene:
-                scene_rows.extend(scene_records(snap))
-            done = snap.t >= scenario.duration_s - 1e-9 or state.s >= scenario.ego.goal_s
-            decision = None
-            plan_ms = 0.0
-            if not done:
-                detected, obstacles, adversaries = tracker.update(snap, perceived.detected)
-                state = EgoState(s=state.s, l=state.l, v_lon=state.v_lon, v_lat=state.v_lat, t=snap.t)
-                obs = Observation(t=snap.t, ego=state, speed_limit=planning.speed_limit(state.s),
-                                  obstacles=obstacles, adversaries=adversaries, hidden=hidden, detected=detected,
-                                  visibility=perceived.visibility)
-                if observer is not None:
-                    observer(obs, planning)
-                t0 = time.perf_counter()
-                decision = planner.tick(obs, dt)
-                plan_ms = (time.perf_counter() - t0) * 1e3
-                mode = decision.mode.value
-            replanned = decision is not None and "nodes_expanded" in decision.info
-            rows.append(TraceRow(
-                t=snap.t, s=state.s, l=state.l, x=snap.ego.x, y=snap.ego.y, yaw=snap.ego.yaw, v_lon=state.v_lon,
-                v_lat=state.v_lat, a_lon=decision.a_lon if decision else 0.0,
-                a_lat=decision.a_lat if decision else 0.0, mode=mode, plan_ms=plan_ms,
-                visible_fraction=perceived.visibility.visible_fraction, hidden_len_m=hidden.total_length(),
-                pursuer_visible=bool((perceived.detected & pursuer).any()), gap_to_pursuer_m=gap,
-                collided=bool(hit.any()),
-                collision_with=",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
-                sumo_collision=bool(snap.sumo_collisions), replanned=replanned,
-                nodes_expanded=int(decision.info.get("nodes_expanded", 0)) if decision else 0,
-                plan=decision.plan.ravel().tolist() if replanned else []))
-            if done:
-                break
-            state = decision.next_state
-            if state.s >= route.length - limits.length:
-                break  # the route ends: nothing more to drive
-            ahead = None
-            for i in h.due_pursuers(snap.t + dt, in_hidden_set=True):
-                ahead = ahead or hidden.propagate(dt)
-                p = scenario.pursuers[i]
-                lane = net.lane(p.lane)
-                drawn = draw_state(ahead.as_arrays(), sensing.graph.index(p.lane), p.length_m, p.pos_frac,
-                                   p.speed_frac if p.speed_frac is not None else 1.0,
-                                   scenario.odd.v_max(lane.speed_limit))
-                if drawn is None:
-                    h.skip_pursuer(i)
-                else:
-                    h.spawn_pursuer(i, *drawn)
-                    admissible[i] = True
-            fixed = h.due_pursuers(snap.t + dt, in_hidden_set=False)
-            snap = h.step(ego_command(route, state), snap)
-            perceived = sense(sensing, snap)
-            now_seen = {snap.others.ids[k] for k in np.flatnonzero(perceived.detected)}
-            lost = tracker.lost(now_seen, dt, scenario.odd, planning.game.lane_vmax)
-            if fixed or len(lost):
-                before = hidden.propagate(dt).insert(lost)
-                for i in fixed:
-                    p = scenario.pursuers[i]
-                    admissible[i] = (p.lane in sensing.graph.lane_ids and contains_vehicle(
-                        before.as_arrays(), sensing.graph.index(p.lane), p.pos_m, p.length_m, p.speed_mps))
-                hidden = before.observe(perceived.cleared)
-            else:
-                hidden = hidden.step(dt, perceived.cleared)
-    trace = trace_frame(rows)
-    summary = {"scenario": scenario.name, "variant": scenario.variant, "planner": planner_kind.value,
-               "seed": int(seed)}
-    summary.update(summarise(trace, start_s=scenario.ego.start_s, goal_s=scenario.ego.goal_s,
-                             junction_s=first_junction_s(route, net), crest_s=crest_s(route),
-                             ego_length=limits.length,
-                             overtaken=overtook(route, first_snap, snap, scenario.ego.start_s, state.s, state.l,
-                                                limits.length,
-                                                (net.lane(route.lane_at(state.s)[0]).width - limits.width) / 2)))
-    hit_ids = [c for c in trace["collision_with"] if c]
-    summary["collision_with"] = hit_ids[0] if hit_ids else ""
-    summary["sumo_collisions"] = len(sumo_partners)
-    summary["pursuers_spawned"] = len(admissible)
-    summary["pursuer_admissible"] = all(admissible.values()) if admissible else None
+    sumo_args = ("--fcd-output", str(fcd_file)) if fcd_file else ()
+    with Harness(scenario, net, route, seed=seed, sumo_args=sumo_args) as h:
+        ctx = EpisodeContext.build(scenario, net, route, h.static_polygons())
+        episode = _Episode(ctx, h, make_planner(planner_kind, ctx.planning), record_scene, observer)
+        episode.run()
+    trace = trace_frame(episode.rows)
+    summary = episode.summary(planner_kind, seed, trace)
     summary["wall_s"] = time.perf_counter() - wall0
-    scene = pd.DataFrame.from_records(scene_rows, columns=SCENE_COLUMNS) if record_scene else None
+    scene = pd.DataFrame.from_records(episode.scene_rows, columns=SCENE_COLUMNS) if record_scene else None
     return EpisodeResult(summary=summary, trace=trace, scene=scene)

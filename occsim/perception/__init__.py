@@ -7,5 +7,4 @@ Modules (import them directly; nothing is imported or compiled here):
     fov         the FOV polygon for figures; occluder prediction for the predicted FOV
     reference   the shapely reference implementation the kernel must match
     sumo_polys  static polygons from SUMO additional files
-    bench       benchmark functions for ``occsim bench``
 """

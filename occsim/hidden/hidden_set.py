@@ -26,7 +26,7 @@ from typing import Mapping, Union
 
 import numpy as np
 
-from occsim.hidden import _kernels as _k
+from occsim.hidden import kernels as _k
 from occsim.road.lane_graph import LaneGraph
 from occsim.odd import ODD
 from occsim.hidden.shadows import ShadowArrays
@@ -70,6 +70,7 @@ class HiddenModel:
         cap: (K,) top speed with the front on each lane [m/s] (``lane_speed_caps``).
         cap_down: (K,) top speed on the lane or anywhere downstream of it [m/s].
         sink: (K,) True where the lane's end leads outside the graph (or nowhere).
+        kernel: all of it as the kernels' one model argument (``kernels.ModelArrays``).
     """
 
     graph: LaneGraph
@@ -77,7 +78,7 @@ class HiddenModel:
     cap: np.ndarray
     cap_down: np.ndarray
     sink: np.ndarray
-    _arrays: tuple = field(repr=False)
+    kernel: _k.ModelArrays = field(repr=False)
 
     @staticmethod
     def of(graph: LaneGraph, odd: ODD) -> "HiddenModel":
@@ -104,13 +105,11 @@ class HiddenModel:
         length = np.ascontiguousarray(graph.length, dtype=float)
         src = np.ascontiguousarray(graph.is_source, dtype=bool)
         stride = float(length.max()) + 1.0
-        arrays = (length, cap, cap_down, src, sink, succ_off, succ, pred_off, pred, stride,
-                  float(odd.a_max), float(odd.l_min))
+        arrays = (length, cap, cap_down, src, sink, succ_off, succ, pred_off, pred)
         for a in arrays:
-            if isinstance(a, np.ndarray):
-                a.setflags(write=False)
+            a.setflags(write=False)
         return HiddenModel(graph=graph, odd=odd, cap=cap, cap_down=cap_down, sink=sink,
-                           _arrays=arrays)
+                           kernel=_k.ModelArrays(*arrays, stride, float(odd.a_max), float(odd.l_min)))
 
 
 _MODELS: "weakref.WeakKeyDictionary[LaneGraph, dict[ODD, HiddenModel]]" = weakref.WeakKeyDictionary()
@@ -184,7 +183,7 @@ class HiddenSet:
     Attributes:
         model: the lane graph and ODD it lives on.
         t: time of the set [s].
-        state: (NCOL, N) kernel layout (see ``_hidden_kernels``), shadows sorted by (lane,
+        state: (NCOL, N) kernel layout (see ``kernels.layout``), shadows sorted by (lane,
             lo); made read-only on construction, since copies share it.
     """
 
@@ -212,7 +211,7 @@ class HiddenSet:
         vis = self._pack(visible) if visible is not None else _NO_VIS
         now = self.t + dt
         S = _k.step_kernel(self.state, now, float(dt), visible is not None, vis.off, vis.lo, vis.hi,
-                           *self.model._arrays)
+                           self.model.kernel)
         return HiddenSet(self.model, now, S)
 
     def _pack(self, visible: Visible) -> VisibleIntervals:
@@ -241,7 +240,7 @@ class HiddenSet:
         _check_step(dt)
         a, b = self._pack(visible), self._pack(visible_next)
         S = _k.observe_step_kernel(self.state, self.t, float(dt), a.off, a.lo, a.hi, b.off, b.lo, b.hi,
-                                   *self.model._arrays)
+                                   self.model.kernel)
         return HiddenSet(self.model, self.t + dt, S)
 
     def emptied(self) -> "HiddenSet":
@@ -264,8 +263,7 @@ class HiddenSet:
         add[_k.VHI] = np.minimum(shadows.v_hi, self.model.cap[np.asarray(shadows.lane, dtype=np.int64)])
         add[_k.OPEN] = shadows.open_rear
         S = np.ascontiguousarray(np.concatenate([self.state, add], axis=1))
-        a = self.model._arrays
-        merged = _k._merge(S, self.t, a[9], a[10], a[11])
+        merged = _k.merge(S, self.t, self.model.kernel)
         merged.setflags(write=False)
         return HiddenSet(self.model, self.t, merged)
 

@@ -17,7 +17,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from occsim.hidden import _kernels as K
+from occsim.hidden import kernels as K
 from occsim.hidden import speed_bound as sb
 from occsim.hidden.hidden_set import HiddenModel, HiddenSet, VisibleIntervals
 from occsim.road.lane_graph import LaneGraph

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from occsim.hidden import _kernels as K
+from occsim.hidden import kernels as K
 from occsim.bench.hidden import builtin_scene
 from occsim.hidden.hidden_set import HiddenModel, HiddenSet, VisibleIntervals, lane_speed_caps
 from occsim.odd import ODD

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from occsim.hidden import _kernels as K
+from occsim.hidden import kernels as K
 from occsim.hidden.hidden_set import HiddenSet, VisibleIntervals
 
 

@@ -3,7 +3,7 @@ trajectories, tightness against the extremal ones, and the numba twins."""
 
 import numpy as np
 
-from occsim.hidden import _kernels as K
+from occsim.hidden import kernels as K
 from occsim.hidden.speed_bound import max_displacement, min_displacement, speed_bound
 
 A_MAX, D_MAX = 4.0, 8.0

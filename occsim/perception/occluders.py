@@ -12,6 +12,8 @@ from typing import Sequence
 
 import numpy as np
 
+from occsim.perception.kernels.layout import OccluderArrays
+
 _MIN_SIZE = 1e-3  # [m]; smaller boxes could round to non-convex quadrilaterals
 
 
@@ -119,7 +121,7 @@ class Occluders:
         ``observed=False`` adds boxes that block the view but do not mark the samples under
         them occupied (vehicles present in the simulation but not detected by the ego).
         """
-        from occsim.perception._kernels import append_boxes
+        from occsim.perception.kernels.boxes import append_boxes
 
         args = [np.ascontiguousarray(a, dtype=float).reshape(-1) for a in (x, y, yaw, length, width)]
         n = max(len(a) for a in args)
@@ -130,8 +132,7 @@ class Occluders:
                 if len(a) != 1:
                     raise ValueError("vehicle arrays must have one length (or be scalars)")
                 args[i] = np.full(n, a[0])
-        xy, off, veh, convex, bbox = append_boxes(self.xy, self.offsets, self.is_vehicle, self.is_convex,
-                                                  self.bbox, *args, _MIN_SIZE)
+        xy, off, veh, convex, bbox = append_boxes(self.kernel_arrays(), *args, _MIN_SIZE)
         if not observed:
             veh[len(self):] = False
         return Occluders(xy, off, veh, convex, bbox)
@@ -171,6 +172,10 @@ class Occluders:
             bbox=np.concatenate([self.bbox, bbox]),
         )
 
+    def kernel_arrays(self) -> OccluderArrays:
+        """The same arrays (shared, not copied) as the kernels' one occluder argument."""
+        return OccluderArrays(self.xy, self.offsets, self.is_vehicle, self.is_convex, self.bbox)
+
     def polygon(self, k: int) -> np.ndarray:
         """(K, 2) vertices of polygon ``k``."""
         return self.xy[self.offsets[k]:self.offsets[k + 1]]
@@ -184,7 +189,7 @@ _EMPTY: Occluders | None = None
 
 def _strictly_convex(p: np.ndarray) -> bool:
     """Every turn of the counter-clockwise outline is strictly left (exact predicate)."""
-    from occsim.perception._predicates import orient
+    from occsim.perception.kernels.predicates import orient
 
     n = len(p)
     return all(orient(*p[i], *p[(i + 1) % n], *p[(i + 2) % n]) > 0 for i in range(n))

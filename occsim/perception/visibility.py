@@ -4,7 +4,7 @@ A lane sample (a point on the centreline at ``h_min`` above the road) is visible
 within the sensor's horizontal range, the closed 2-D segment from the sensor to it meets no
 occluder polygon (so a point inside or on an occluder is not visible, and a sensor inside
 one sees nothing), and the 3-D line of sight from the eye clears the terrain. The kernel is
-in ``_kernels.py``; ``reference.py`` implements the same definition with shapely.
+in ``kernels/``; ``reference.py`` implements the same definition with shapely.
 
 A sample is *occupied* when it is within range and in the closed footprint of a vehicle
 occluder (an observed vehicle is there, so no hidden one can be).
@@ -18,7 +18,7 @@ from typing import Sequence
 
 import numpy as np
 
-from occsim.perception import _kernels
+from occsim.perception import kernels as _kernels
 from occsim.perception.occluders import Occluders
 from occsim.perception.terrain import Terrain
 from occsim.road.lanes import Lane, RoadNetwork
@@ -227,9 +227,9 @@ def _run(poses: np.ndarray, height: float, range_: float, occluders: Occluders, 
     ter = _FLAT if terrain is None else terrain
     if not h_min > 0:
         raise ValueError(f"h_min must be positive, got {h_min}")
-    return _kernels.visibility(poses, float(height), float(range_), float(h_min), pts, blocks, BLOCK_SIZE,
-                               occluders.xy, occluders.offsets, occluders.is_vehicle, occluders.is_convex,
-                               occluders.bbox, ter.xy, ter.offsets, ter.plane, lane_of, n_lanes, s, int(nbins))
+    smp = _kernels.SampleArrays(pts, blocks, BLOCK_SIZE, lane_of, n_lanes, s)
+    return _kernels.visibility(poses, float(height), float(range_), float(h_min), smp, occluders.kernel_arrays(),
+                               _kernels.TerrainArrays(ter.xy, ter.offsets, ter.plane), int(nbins))
 
 
 def _pose(sensor: Sensor) -> np.ndarray:

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from shapely.geometry import Point, Polygon
 
-from occsim.perception._culling import pseudo_angle
-from occsim.perception._kernels import append_boxes
-from occsim.perception._predicates import in_closed_polygon, orient, orient_exact
+from occsim.perception.kernels.culling import pseudo_angle
+from occsim.perception.kernels.boxes import append_boxes
+from occsim.perception.kernels.predicates import in_closed_polygon, orient, orient_exact
 from occsim.perception.occluders import Occluders, vehicle_corners
 from occsim.perception.sumo_polys import read_polygons
 
@@ -69,8 +69,7 @@ def test_vehicle_corners_and_kernel_boxes():
     x, y, yaw = rng.uniform(-100, 100, 50), rng.uniform(-100, 100, 50), rng.uniform(-4, 4, 50)
     length, width = rng.uniform(3, 12, 50), rng.uniform(1.5, 2.6, 50)
     e = Occluders.empty()
-    xy, off, veh, convex, bbox = append_boxes(e.xy, e.offsets, e.is_vehicle, e.is_convex, e.bbox,
-                                              x, y, yaw, length, width, 1e-3)
+    xy, off, veh, convex, bbox = append_boxes(e.kernel_arrays(), x, y, yaw, length, width, 1e-3)
     np.testing.assert_allclose(xy.reshape(-1, 4, 2), vehicle_corners(x, y, yaw, length, width), atol=1e-12)
     areas = [Polygon(p).area for p in xy.reshape(-1, 4, 2)]
     np.testing.assert_allclose(areas, length * width, rtol=1e-12)

@@ -18,6 +18,7 @@ _EPS = 2.0 ** -53
 #: Shewchuk's ccwerrboundA: |det - fl(det)| <= bound * (|detleft| + |detright|).
 _CCW_ERRBOUND = (3.0 + 16.0 * _EPS) * _EPS
 _SPLITTER = 134217729.0  # 2**27 + 1, Dekker's splitter for 53-bit mantissas
+_EXPANSION_CAP = 12  # components of the exact determinant: six products, two doubles each
 
 
 @njit(cache=True, error_model="numpy", no_cpython_wrapper=True)
@@ -72,7 +73,7 @@ def orient_exact(ax: float, ay: float, bx: float, by: float, cx: float, cy: floa
     Expanding the products: ax*by - ax*cy - cx*by - ay*bx + ay*cx + cy*bx (the cx*cy terms
     cancel), each product represented exactly by two doubles.
     """
-    e = np.empty(12)
+    e = np.empty(_EXPANSION_CAP)
     n = 0
     for u, v, sgn in ((ax, by, 1.0), (ax, cy, -1.0), (cx, by, -1.0),
                       (ay, bx, -1.0), (ay, cx, 1.0), (cy, bx, 1.0)):

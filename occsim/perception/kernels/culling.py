@@ -14,6 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
+from occsim.perception.kernels.layout import XMAX, XMIN, YMAX, YMIN
+
 _PAD_RAD = 1e-9
 _FULL_SPAN = math.pi - 1e-6  # a polygon spanning more may surround the sensor: all bins
 
@@ -145,10 +147,10 @@ def block_boxes(pts, block_size):
     for k in range(nbk):
         i0 = k * block_size
         i1 = min(n, i0 + block_size)
-        out[k, 0] = pts[i0:i1, 0].min()
-        out[k, 1] = pts[i0:i1, 1].min()
-        out[k, 2] = pts[i0:i1, 0].max()
-        out[k, 3] = pts[i0:i1, 1].max()
+        out[k, XMIN] = pts[i0:i1, 0].min()
+        out[k, YMIN] = pts[i0:i1, 1].min()
+        out[k, XMAX] = pts[i0:i1, 0].max()
+        out[k, YMAX] = pts[i0:i1, 1].max()
     return out
 
 

@@ -6,7 +6,36 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.experimental import structref
+
+CORNERS = 4  # corners of a footprint rectangle, in order ((M, 4, 2) box arrays)
+
+# One search's road and predicted obstacles, as one StructRef argument (built once per
+# search; an edge check then unboxes one pointer instead of a dozen arrays and scalars).
+EDGE_FIELDS = (
+    "dt",  # [s] edge duration
+    "tick",  # [s] spacing of the checked poses along an edge (and of the obstacle predictions)
+    "pxy", "ps",  # the route path: (n, 2) vertices [m] and their arc lengths (n,) [m]
+    "l_lo", "l_hi",  # (n_cells,) drivable band of the footprint centre per route grid cell [m]
+    "g_s0", "g_ds",  # route grid origin and step [m]
+    "hl", "hw",  # [m] half length and half width of the ego footprint, margins included
+    "boxes",  # (T, M, 4, 2) obstacle corners predicted at each tick [m]
+    "n_boxes",  # (T,) how many of each tick's rows are in use
+)
+
+
+@structref.register
+class EdgeSceneType(types.StructRef):
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(typ)) for name, typ in fields)
+
+
+class EdgeScene(structref.StructRefProxy):
+    """The edge check's per-search data as one kernel argument (fields: ``EDGE_FIELDS``)."""
+
+
+structref.define_proxy(EdgeScene, EdgeSceneType, list(EDGE_FIELDS))
 
 
 @njit(cache=True)
@@ -14,7 +43,7 @@ def _corners(x, y, yaw, hl, hw, out):
     c, s = math.cos(yaw), math.sin(yaw)
     sx = (1.0, 1.0, -1.0, -1.0)
     sy = (-1.0, 1.0, 1.0, -1.0)
-    for k in range(4):
+    for k in range(CORNERS):
         dx, dy = sx[k] * hl, sy[k] * hw
         out[k, 0] = x + dx * c - dy * s
         out[k, 1] = y + dx * s + dy * c
@@ -30,7 +59,7 @@ def _separated(a, b):
             ey = rect[k + 1, 1] - rect[k, 1]
             ax, ay = -ey, ex
             amin, amax, bmin, bmax = np.inf, -np.inf, np.inf, -np.inf
-            for q in range(4):
+            for q in range(CORNERS):
                 pa = a[q, 0] * ax + a[q, 1] * ay
                 pb = b[q, 0] * ax + b[q, 1] * ay
                 amin, amax = min(amin, pa), max(amax, pa)
@@ -44,7 +73,7 @@ def _separated(a, b):
 def poses_hit_boxes(px, py, pyaw, hl, hw, box_off, boxes):
     """True if the rectangle at pose q (half length ``hl``, half width ``hw``) overlaps any
     box of its own tick: boxes ``box_off[q]:box_off[q+1]`` of the (M, 4, 2) array."""
-    ego = np.empty((4, 2))
+    ego = np.empty((CORNERS, 2))
     for q in range(px.shape[0]):
         if box_off[q + 1] == box_off[q]:
             continue
@@ -54,7 +83,7 @@ def poses_hit_boxes(px, py, pyaw, hl, hw, box_off, boxes):
             cx = 0.25 * (boxes[m, 0, 0] + boxes[m, 1, 0] + boxes[m, 2, 0] + boxes[m, 3, 0])
             cy = 0.25 * (boxes[m, 0, 1] + boxes[m, 1, 1] + boxes[m, 2, 1] + boxes[m, 3, 1])
             rb = 0.0
-            for k in range(4):
+            for k in range(CORNERS):
                 rb = max(rb, math.hypot(boxes[m, k, 0] - cx, boxes[m, k, 1] - cy))
             if math.hypot(px[q] - cx, py[q] - cy) > r + rb:
                 continue
@@ -84,13 +113,16 @@ def _path_pose(pxy, ps, s, l):
 
 
 @njit(cache=True)
-def edge_clear(s0, l0, v0, vl0, a_lon, a_lat, dt, tick, base_tick, pxy, ps, l_lo, l_hi, g_s0, g_ds,
-               hl, hw, boxes, n_boxes):
-    """Whether one lattice edge stays inside the drivable band and clear of the obstacle boxes
-    predicted at each of its ticks (``boxes[t, :n_boxes[t]]``): the numba twin of
+def edge_clear(s0, l0, v0, vl0, a_lon, a_lat, base_tick, scene):
+    """Whether the lattice edge from (s0, l0) [m] at (v0, vl0) [m/s] with accelerations
+    (a_lon, a_lat) [m/s^2], starting ``base_tick`` ticks into the search, stays inside the
+    drivable band and clear of the obstacle boxes predicted at each of its ticks
+    (``scene``: ``EdgeScene``; ``boxes[t, :n_boxes[t]]``): the numba twin of
     ``clearance.EdgeChecker.clear_reference``."""
+    dt, tick, pxy, ps, l_lo, l_hi = scene.dt, scene.tick, scene.pxy, scene.ps, scene.l_lo, scene.l_hi
+    g_s0, g_ds, hl, hw, boxes, n_boxes = scene.g_s0, scene.g_ds, scene.hl, scene.hw, scene.boxes, scene.n_boxes
     n = int(round(dt / tick))
-    ego = np.empty((4, 2))
+    ego = np.empty((CORNERS, 2))
     t_stop = v0 / -a_lon if a_lon < 0 else np.inf
     n_cells = l_lo.shape[0]
     for j in range(1, n + 1):
@@ -118,7 +150,7 @@ def edge_clear(s0, l0, v0, vl0, a_lon, a_lat, dt, tick, base_tick, pxy, ps, l_lo
             cx = 0.25 * (bx[0, 0] + bx[1, 0] + bx[2, 0] + bx[3, 0])
             cy = 0.25 * (bx[0, 1] + bx[1, 1] + bx[2, 1] + bx[3, 1])
             rb = 0.0
-            for k in range(4):
+            for k in range(CORNERS):
                 rb = max(rb, math.hypot(bx[k, 0] - cx, bx[k, 1] - cy))
             if math.hypot(x - cx, y - cy) > r + rb:
                 continue

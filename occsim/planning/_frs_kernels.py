@@ -5,18 +5,45 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.experimental import structref
+
+# One search's route grid, occupancy tables and per-tick shadows, as one StructRef argument
+# (built once per search; a pose check then unboxes one pointer instead of fourteen arrays).
+FRS_FIELDS = (
+    "s0", "ds", "l0", "dl",  # route grid origin and cell size in s and l [m]
+    "psi_max",  # [rad] heading half-range of the grid
+    "n_s", "n_l", "n_psi",  # cell counts
+    "LO", "HI", "off", "i0", "nw",  # occupancy tables (``OccupancyTables``)
+    "tick_off",  # (T+2,) tick t owns shadows tick_off[t]:tick_off[t+1]
+    "sh_lane", "sh_lo", "sh_hi",  # the shadows: lane index, rear and front [m]
+)
+
+
+@structref.register
+class FrsSceneType(types.StructRef):
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(typ)) for name, typ in fields)
+
+
+class FrsScene(structref.StructRefProxy):
+    """The FRS pose check's per-search data as one kernel argument (fields: ``FRS_FIELDS``)."""
+
+
+structref.define_proxy(FrsScene, FrsSceneType, list(FRS_FIELDS))
 
 
 @njit(cache=True)
-def poses_clear(gridv, LO, HI, off, i0, nw, ps, pl, ppsi, ptick, tick_off, sh_lane, sh_lo, sh_hi):
-    """True iff no pose's lane occupancy meets a shadow of its own tick.
+def poses_clear(ps, pl, ppsi, ptick, frs):
+    """True iff no pose (s ``ps``, l ``pl`` [m], heading ``ppsi`` [rad] at tick ``ptick``)
+    has a lane occupancy that meets a shadow of its own tick (``frs``: ``FrsScene``).
 
     A pose outside the route grid counts as not clear (it cannot be verified).
     """
-    s0, ds, l0, dl, psi_max = gridv[0], gridv[1], gridv[2], gridv[3], gridv[4]
-    n_s, n_l, n_psi = int(gridv[5]), int(gridv[6]), int(gridv[7])
+    s0, ds, l0, dl, psi_max = frs.s0, frs.ds, frs.l0, frs.dl, frs.psi_max
+    n_s, n_l, n_psi = int(frs.n_s), int(frs.n_l), int(frs.n_psi)
+    LO, HI, off, i0, nw = frs.LO, frs.HI, frs.off, frs.i0, frs.nw
+    tick_off, sh_lane, sh_lo, sh_hi = frs.tick_off, frs.sh_lane, frs.sh_lo, frs.sh_hi
     w = 2.0 * psi_max / n_psi
     for q in range(ps.shape[0]):
         i = int(math.floor((ps[q] - s0) / ds))

@@ -19,7 +19,7 @@ from typing import Callable
 import numpy as np
 
 from occsim.game.ego import EgoState
-from occsim.planning._search_kernels import expand_children
+from occsim.planning import _search_kernels as SK
 from occsim.planning.lattice import LatticeSpec, edge_ends, node_key
 
 
@@ -134,7 +134,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
             reach = min(reach, tail_room(child))
         return cap_root * tail - reach
 
-    res_s, res_l, res_v = spec.resolution_s, spec.resolution_l, spec.resolution_v
+    step = SK.SearchStep(actions, dt, spec.v_lat_max, cap_root, a_max, spec.resolution_s, spec.resolution_l,
+                         spec.resolution_v)
 
     start = Node(k=0, state=root, action=(0.0, 0.0), g=0.0, payload=root_payload)
     expanded = generated = 0
@@ -247,10 +248,9 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         k1 = node.k + 1
         # the children's kinematics, keys and costs for the whole action set in one kernel
         # call; only those worth pushing become Python values
-        live, C, base, h_all, keys = expand_children(st.s, st.l, st.v_lon, st.v_lat, actions, dt, cap, spec.v_lat_max,
-                                                     cap_root, a_max, (n_steps - k1) * dt, res_s, res_l, res_v)
+        live, C, base, h_all, keys = SK.expand_children(st.s, st.l, st.v_lon, st.v_lat, cap, (n_steps - k1) * dt, step)
         A = actions[live]
-        g_all = node.g + base + penalty(C[:, 0], C[:, 1], A[:, 0], A[:, 1])
+        g_all = node.g + base + penalty(C[:, SK.S], C[:, SK.L], A[:, SK.A_LON], A[:, SK.A_LAT])
         for (ks, kl, kv, kvl), (s1, l1, v1, vl1), (a_lon, a_lat), g, hh in zip(
                 keys.tolist(), C.tolist(), A.tolist(), g_all.tolist(), h_all.tolist()):
             ckey = (k1, ks, kl, kv, kvl)

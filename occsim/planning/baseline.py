@@ -39,10 +39,12 @@ class FrsOccupancy:
         self.lane = np.concatenate([p.lane for p in parts]).astype(np.int64)
         self.lo = np.concatenate([p.lo for p in parts]).astype(float)
         self.hi = np.concatenate([p.hi for p in parts]).astype(float)
-        t = ctx.game.tables
-        self._tables = (ctx.game.grid.as_vector(), t.LO, t.HI, t.off.astype(np.int64),
-                        t.i0.astype(np.int64), t.nw.astype(np.int64))
-        self.psi_max = ctx.game.grid.psi_max
+        t, grid = ctx.game.tables, ctx.game.grid
+        self._scene = K.FrsScene(float(grid.s0), float(grid.ds), float(grid.l0), float(grid.dl), float(grid.psi_max),
+                                 int(grid.n_s), int(grid.n_l), int(grid.n_psi),
+                                 t.LO, t.HI, t.off.astype(np.int64), t.i0.astype(np.int64), t.nw.astype(np.int64),
+                                 self.tick_off, self.lane, self.lo, self.hi)
+        self.psi_max = grid.psi_max
 
     def _ahead(self, sh: ShadowArrays) -> ShadowArrays:
         """Drop the shadows behind the ego on its own route lanes: vehicles there are its
@@ -69,7 +71,7 @@ class FrsOccupancy:
         ticks = np.minimum(np.atleast_1d(np.asarray(ticks, dtype=np.int64)), self.n_ticks)
         psi = np.where((v > 1e-3) | (np.abs(vl) > 1e-3), np.arctan2(vl, np.maximum(v, 1e-3)), 0.0)
         psi = np.clip(psi, -self.psi_max, self.psi_max)
-        return bool(K.poses_clear(*self._tables, s, l, psi, ticks, self.tick_off, self.lane, self.lo, self.hi))
+        return bool(K.poses_clear(s, l, psi, ticks, self._scene))
 
 
 def own_lane_centred(ctx: PlanningContext, st: EgoState) -> bool:

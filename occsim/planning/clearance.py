@@ -28,7 +28,7 @@ class EdgeChecker:
         self.view = view
         n_ticks = int(round(ctx.lattice.horizon_steps * ctx.lattice.step_s / TICK_S)) + 2
         o = view.obstacles
-        self.boxes = np.zeros((n_ticks, max(len(o), 1), 4, 2))
+        self.boxes = np.zeros((n_ticks, max(len(o), 1), K.CORNERS, 2))
         self.n_boxes = np.zeros(n_ticks, dtype=np.int64)
         if len(o):
             # Observed.predict's straight-line prediction, for every tick at once
@@ -36,19 +36,19 @@ class EdgeChecker:
             shape = x.shape
             self.boxes[:, :len(o)] = rectangle_corners(
                 x.ravel(), y.ravel(), np.broadcast_to(o.yaw, shape).ravel(), np.broadcast_to(o.length, shape).ravel(),
-                np.broadcast_to(o.width, shape).ravel()).reshape(shape + (4, 2))
+                np.broadcast_to(o.width, shape).ravel()).reshape(shape + (K.CORNERS, 2))
             self.n_boxes[:] = len(o)
         path = ctx.route.path
-        self._path = (np.ascontiguousarray(path.xy), np.ascontiguousarray(path.s))
         self._hl = ctx.limits.length / 2 + CLEARANCE_M
         self._hw = ctx.limits.width / 2 + CLEARANCE_M
+        pxy, ps = np.ascontiguousarray(path.xy), np.ascontiguousarray(path.s)
+        self._scene = K.EdgeScene(ctx.lattice.step_s, TICK_S, pxy, ps, ctx.l_lo, ctx.l_hi, ctx.grid_s0, ctx.grid_ds,
+                                  self._hl, self._hw, self.boxes, self.n_boxes)
 
     def clear(self, start: EgoState, action, end: EgoState) -> bool:
-        ctx = self.ctx
         base = int(round((start.t - self.view.t) / TICK_S))
         return bool(K.edge_clear(start.s, start.l, start.v_lon, start.v_lat, float(action[0]), float(action[1]),
-                                 ctx.lattice.step_s, TICK_S, base, self._path[0], self._path[1], ctx.l_lo,
-                                 ctx.l_hi, ctx.grid_s0, ctx.grid_ds, self._hl, self._hw, self.boxes, self.n_boxes))
+                                 base, self._scene))
 
     def clear_reference(self, start: EgoState, action, end: EgoState) -> bool:
         """Slow numpy/SAT version of ``clear``."""

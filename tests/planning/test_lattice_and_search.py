@@ -174,22 +174,22 @@ def test_lazy_checks_every_plan_node_passed_one_and_the_budget_caps_them():
 
 
 def test_expansion_kernel_agrees_exactly_with_the_numpy_reference():
-    from occsim.planning._search_kernels import expand_children
+    from occsim.planning._search_kernels import SearchStep, expand_children
     from occsim.planning.astar import max_progress_many
     from occsim.planning.lattice import node_key
 
     spec = LatticeSpec()
     actions = edge_actions(spec, EgoLimits())
     rng = np.random.default_rng(7)
+    step = SearchStep(actions, spec.step_s, spec.v_lat_max, 25.0, 4.0, spec.resolution_s, spec.resolution_l,
+                      spec.resolution_v)
     for _ in range(300):
         st = EgoState(s=float(rng.uniform(0, 500)), l=float(rng.uniform(-2, 5)), v_lon=float(rng.uniform(0, 30)),
                       v_lat=float(rng.choice([0.0, 1.0, -2.0, rng.uniform(-2, 2)])), t=1.5)
         cap, remaining = float(rng.uniform(10, 30)), float(rng.choice([0.0, 2.5, 7.0]))
         ref = expand(st, actions, spec.step_s, cap)
         live = np.nonzero((ref[:, 4] > 0) & (np.abs(ref[:, 3]) <= spec.v_lat_max + 1e-9))[0]
-        idx, X, cost, h, keys = expand_children(st.s, st.l, st.v_lon, st.v_lat, actions, spec.step_s, cap,
-                                                spec.v_lat_max, 25.0, 4.0, remaining, spec.resolution_s,
-                                                spec.resolution_l, spec.resolution_v)
+        idx, X, cost, h, keys = expand_children(st.s, st.l, st.v_lon, st.v_lat, cap, remaining, step)
         assert idx.tolist() == live.tolist()
         assert np.array_equal(X, ref[live, :4])
         assert np.array_equal(cost, np.maximum(cap * spec.step_s - (ref[live, 0] - st.s), 0.0))

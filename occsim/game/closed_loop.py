@@ -12,9 +12,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from occsim.game import _danger_kernels as K
 from occsim.game.danger import DangerParams, Pursuer
 from occsim.game.ego import EgoLimits, EgoState
+from occsim.game.kernels import context as KC
+from occsim.game.kernels import records as R
+from occsim.game.kernels.plan_safe import closed_loop_kernel, plan_safe_kernel
 from occsim.road.lane_graph import LaneGraph, lanes_of_interest
 from occsim.game.manoeuvres import LONGITUDINALS, Manoeuvre, ManoeuvreParams, Rollouts, rollouts_from_work
 from occsim.game.observed import Observed
@@ -68,10 +70,10 @@ class GameContext:
     lane_slot: np.ndarray
     lane_vmax: np.ndarray
     v_cap: float
-    arrays: K.KernelArrays
-    kernel: K.KernelContext
-    work_arrays: K.WorkArrays
-    work: K.KernelWork
+    arrays: KC.KernelArrays
+    kernel: KC.KernelContext
+    work_arrays: KC.WorkArrays
+    work: KC.KernelWork
     _entry: dict = field(default_factory=dict, repr=False)
 
     def call(self, dispatcher, *args):
@@ -110,21 +112,21 @@ class GameContext:
         paths = _paths(graph, vmax, t_total, odd)
         mp_s, mp_l, mp_ok, mp_off = _route_maps(route, graph, cross)
         lpx, lpy, lps, lvoff = _lane_polylines(graph)
-        fp = np.zeros(K.N_PARAMS)
-        fp[K.P_DT], fp[K.P_HORIZON] = mp.dt, mp.horizon_steps
-        fp[K.P_A_MIN], fp[K.P_A_MAX], fp[K.P_A_TOT] = limits.a_lon_min, limits.a_lon_max, limits.a_total
-        fp[K.P_A_LAT], fp[K.P_TAN_PSI], fp[K.P_V_CAP] = mp.a_lat, math.tan(mp.psi_max), v_cap
-        fp[K.P_VLAT_EPS], fp[K.P_HL], fp[K.P_HW] = mp.v_lat_eps, limits.length / 2, limits.width / 2
-        fp[K.P_D_LEAD], fp[K.P_LEAD_MARGIN] = odd.d_max, mp.lead_margin
-        fp[K.P_LAT_MARGIN], fp[K.P_LON_MARGIN], fp[K.P_ROAD_TOL] = mp.lat_margin, mp.lon_margin, mp.road_tol
-        fp[K.P_A_ODD], fp[K.P_D_ODD], fp[K.P_V_TOL], fp[K.P_L_MIN] = odd.a_max, odd.d_max, odd.v_tol, odd.l_min
-        fp[K.P_SPLIT_P], fp[K.P_SPLIT_V] = danger.split_p, danger.split_v
-        fp[K.P_MIN_DP], fp[K.P_MIN_DV] = danger.min_dp, danger.min_dv
-        fp[K.P_MAX_BOXES], fp[K.P_MAX_DEPTH], fp[K.P_OPEN_REAR_T] = danger.max_boxes, danger.max_depth, t_total
-        fp[K.P_FOLLOW_DELAY] = danger.follower_delay
+        fp = np.zeros(KC.N_PARAMS)
+        fp[KC.P_DT], fp[KC.P_HORIZON] = mp.dt, mp.horizon_steps
+        fp[KC.P_A_MIN], fp[KC.P_A_MAX], fp[KC.P_A_TOT] = limits.a_lon_min, limits.a_lon_max, limits.a_total
+        fp[KC.P_A_LAT], fp[KC.P_TAN_PSI], fp[KC.P_V_CAP] = mp.a_lat, math.tan(mp.psi_max), v_cap
+        fp[KC.P_VLAT_EPS], fp[KC.P_HL], fp[KC.P_HW] = mp.v_lat_eps, limits.length / 2, limits.width / 2
+        fp[KC.P_D_LEAD], fp[KC.P_LEAD_MARGIN] = odd.d_max, mp.lead_margin
+        fp[KC.P_LAT_MARGIN], fp[KC.P_LON_MARGIN], fp[KC.P_ROAD_TOL] = mp.lat_margin, mp.lon_margin, mp.road_tol
+        fp[KC.P_A_ODD], fp[KC.P_D_ODD], fp[KC.P_V_TOL], fp[KC.P_L_MIN] = odd.a_max, odd.d_max, odd.v_tol, odd.l_min
+        fp[KC.P_SPLIT_P], fp[KC.P_SPLIT_V] = danger.split_p, danger.split_v
+        fp[KC.P_MIN_DP], fp[KC.P_MIN_DV] = danger.min_dp, danger.min_dv
+        fp[KC.P_MAX_BOXES], fp[KC.P_MAX_DEPTH], fp[KC.P_OPEN_REAR_T] = danger.max_boxes, danger.max_depth, t_total
+        fp[KC.P_FOLLOW_DELAY] = danger.follower_delay
         acc = np.array([m.accel(limits) for m in LONGITUDINALS])
         acc_floor = np.array([m.floor(mp) for m in LONGITUDINALS])
-        kc = K.KernelArrays(
+        kc = KC.KernelArrays(
             fp=fp, grid=grid.as_vector(), acc=acc, acc_floor=acc_floor,
             rpx=np.ascontiguousarray(route.path.xy[:, 0]), rpy=np.ascontiguousarray(route.path.xy[:, 1]),
             rps=np.ascontiguousarray(route.path.s),
@@ -139,28 +141,29 @@ class GameContext:
         n_t = mp.horizon_steps + int(np.ceil(v_cap / -limits.a_lon_min / mp.dt)) + 4
         nk = len(graph)
         pmax = kc.path_lane.shape[1]
-        work = K.WorkArrays(
+        work = KC.WorkArrays(
             S=np.zeros((n_m, n_t)), L=np.zeros((n_m, n_t)), VLON=np.zeros((n_m, n_t)), VLAT=np.zeros((n_m, n_t)),
-            mi=np.zeros((n_m, 6), dtype=np.int64), mf=np.zeros((n_m, 5)),
-            RF=np.zeros(4), RI=np.zeros(2, dtype=np.int64), TG=np.zeros(8), TGO=np.zeros(8, dtype=np.bool_),
-            TGH=np.ones(8), OS=np.zeros((n_t, 0)), OL=np.zeros((n_t, 0)), OK=np.zeros((n_t, 0), dtype=np.bool_),
+            mi=np.zeros((n_m, R.N_MI), dtype=np.int64), mf=np.zeros((n_m, R.N_MF)),
+            RF=np.zeros(R.N_RF), RI=np.zeros(R.N_RI, dtype=np.int64), TG=np.zeros(R.MAX_TARGETS),
+            TGO=np.zeros(R.MAX_TARGETS, dtype=np.bool_), TGH=np.ones(R.MAX_TARGETS),
+            OS=np.zeros((n_t, 0)), OL=np.zeros((n_t, 0)), OK=np.zeros((n_t, 0), dtype=np.bool_),
             OX=np.zeros((n_t, 0)), OY=np.zeros((n_t, 0)), OH=np.zeros((n_t, 0)), OC=np.zeros((n_t, 0)),
             OSN=np.zeros((n_t, 0)),
             OCC_LO=np.zeros((n_m, nk, n_t)), OCC_HI=np.zeros((n_m, nk, n_t)),
             OCC_PRES=np.zeros((n_m, nk, n_t), dtype=np.uint8), OCC_CERT=np.zeros((n_m, nk, n_t)),
-            WIN=np.zeros((n_m, nk, 2), dtype=np.int64), need=np.zeros(nk, dtype=np.uint8),
-            STK=np.zeros((2 * danger.max_depth + 8, 5)), EP=np.zeros((7, pmax)),
+            WIN=np.zeros((n_m, nk, R.N_WIN), dtype=np.int64), need=np.zeros(nk, dtype=np.uint8),
+            STK=np.zeros((2 * danger.max_depth + R.STK_SLACK, R.N_STK)), EP=np.zeros((R.N_EP, pmax)),
             last_good=np.full(1, -1, dtype=np.int64))
-        kc = K.KernelArrays(*(np.ascontiguousarray(a) for a in kc))
+        kc = KC.KernelArrays(*(np.ascontiguousarray(a) for a in kc))
         return GameContext(net=net, route=route, graph=graph, odd=odd, limits=limits, manoeuvres=mp,
                            danger=danger, grid=grid, cross=cross, tables=tables, safe=safe,
                            lane_slot=slot, lane_vmax=vmax, v_cap=float(v_cap), arrays=kc,
-                           kernel=K.KernelContext(*kc), work_arrays=work, work=K.KernelWork(*work))
+                           kernel=KC.KernelContext(*kc), work_arrays=work, work=KC.KernelWork(*work))
 
     # -- helpers for callers and references
-    def kernel_observed(self, observed: Observed | None, t: float) -> K.KernelObserved:
+    def kernel_observed(self, observed: Observed | None, t: float) -> KC.KernelObserved:
         o = observed if observed is not None else _EMPTY
-        return K.KernelObserved(lane=o.lane, s=o.lane_s, v=o.speed, length=o.length, width=o.width,
+        return KC.KernelObserved(lane=o.lane, s=o.lane_s, v=o.speed, length=o.length, width=o.width,
                                 x=o.x, y=o.y, yaw=o.yaw, dt=float(t - o.t))
 
     @property
@@ -188,7 +191,6 @@ class GameContext:
     def observed_route_sl(self, observed: Observed, t: float) -> list[tuple[float, float, bool]]:
         """Route Frenet (s, l) of each observed vehicle's centre predicted to time t (ok False
         off-route)."""
-        kc = self.arrays
         out = []
         for q in range(len(observed)):
             k = int(observed.lane[q])
@@ -196,7 +198,7 @@ class GameContext:
                 out.append((0.0, 0.0, False))
                 continue
             sig = observed.lane_s[q] + observed.speed[q] * (t - observed.t)
-            s, l, ok = K._route_coords(k, sig, kc.mp_s, kc.mp_l, kc.mp_ok, kc.mp_off)
+            s, l, ok = KC.route_coords(self.kernel, k, sig)
             out.append((float(s), float(l), bool(ok)))
         return out
 
@@ -298,12 +300,12 @@ def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | 
     return _plan_safe_call(ctx, ctx.kernel_observed(observed, ego.t), _shadow_arrays(shadows), ego)
 
 
-def _plan_safe_call(ctx: GameContext, ko: K.KernelObserved, prepared: tuple, ego: EgoState,
+def _plan_safe_call(ctx: GameContext, ko: KC.KernelObserved, prepared: tuple, ego: EgoState,
                     reference: bool = False) -> bool:
     """``reference``: the kernel's plain algorithm, which the default answers exactly like
-    while doing less work (``_danger_kernels.plan_safe_kernel``)."""
-    return bool(ctx.call(K.plan_safe_kernel, ctx.kernel, ko, *prepared, float(ego.s), float(ego.l),
-                         float(ego.v_lon), float(ego.v_lat), ctx.work, bool(reference)))
+    while doing less work (``kernels.plan_safe.plan_safe_kernel``)."""
+    return bool(ctx.call(plan_safe_kernel, ctx.kernel, ko, prepared,
+                         (float(ego.s), float(ego.l), float(ego.v_lon), float(ego.v_lat)), ctx.work, bool(reference)))
 
 
 class PlanSafeQueries:
@@ -316,7 +318,7 @@ class PlanSafeQueries:
     def __init__(self, observed: Observed | None, ctx: GameContext):
         self._ctx = ctx
         self._observed = observed
-        self._at: dict[float, K.KernelObserved] = {}
+        self._at: dict[float, KC.KernelObserved] = {}
 
     @staticmethod
     def prepare(shadows: ShadowArrays | None) -> tuple:
@@ -376,9 +378,9 @@ def closed_loop_verdicts(ego: EgoState, pursuer: Pursuer | None, shadows: Shadow
     prear = 0.0 if pursuer is None else pursuer.rear
     plen = 0.0 if pursuer is None else pursuer.length
     pv = 0.0 if pursuer is None else pursuer.speed
-    n = ctx.call(K.closed_loop_kernel, ctx.kernel, ctx.kernel_observed(obs, ego.t), *sh, float(ego.s),
-                 float(ego.l), float(ego.v_lon), float(ego.v_lat), pk, float(prear), float(plen), float(pv),
-                 ctx.work, esc, cov)
+    n = ctx.call(closed_loop_kernel, ctx.kernel, ctx.kernel_observed(obs, ego.t), sh,
+                 (float(ego.s), float(ego.l), float(ego.v_lon), float(ego.v_lat)),
+                 (pk, float(prear), float(plen), float(pv)), ctx.work, esc, cov)
     r = rollouts_from_work(ego, ctx.work_arrays, n, ctx.limits, ctx.v_cap, ctx.manoeuvres.dt,
                            ctx.manoeuvres.v_lat_eps)
     n_boxes = 0

@@ -46,8 +46,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from occsim.game import _danger_kernels as K
 from occsim.game.ego import EgoState
+from occsim.game.kernels.box_danger import box_danger as box_danger_kernel
+from occsim.game.kernels.occupancy import mark_needed_lanes, rollout_occupancy_kernel
+from occsim.game.kernels.plan_safe import point_danger_kernel
+from occsim.game.kernels.reach import NO_SHIELD
 from occsim.game.manoeuvres import RolloutStatus
 
 
@@ -136,7 +139,7 @@ class RolloutOccupancy:
 
 
 def _needed(ctx, lanes) -> None:
-    K.mark_needed_lanes(ctx.kernel, ctx.work, np.asarray(lanes, dtype=np.int64))
+    mark_needed_lanes(ctx.kernel, ctx.work, np.asarray(lanes, dtype=np.int64))
 
 
 def rollout_occupancy(ego: EgoState, observed, ctx, lanes=None) -> tuple:
@@ -146,7 +149,7 @@ def rollout_occupancy(ego: EgoState, observed, ctx, lanes=None) -> tuple:
     r = roll_out(ego, observed, ctx)
     lanes = range(len(ctx.graph)) if lanes is None else lanes
     _needed(ctx, list(lanes))
-    K.rollout_occupancy_kernel(ctx.kernel, ctx.work, len(r))
+    rollout_occupancy_kernel(ctx.kernel, ctx.work, len(r))
     w = ctx.work_arrays
     m = len(r)
     occ = RolloutOccupancy(lo=w.OCC_LO[:m].copy(), hi=w.OCC_HI[:m].copy(),
@@ -164,10 +167,10 @@ def rollout_danger(ego: EgoState, observed, ctx, lane: int, rear, speed, length:
 
     r = roll_out(ego, observed, ctx)
     _needed(ctx, [lane])
-    K.rollout_occupancy_kernel(ctx.kernel, ctx.work, len(r))
+    rollout_occupancy_kernel(ctx.kernel, ctx.work, len(r))
     out = np.zeros((len(r), len(rear)), dtype=np.uint8)
-    K.point_danger_kernel(ctx.kernel, ctx.kernel_observed(observed, ego.t), ctx.work, len(r), int(lane), rear,
-                          speed, float(length), out)
+    point_danger_kernel(ctx.kernel, ctx.kernel_observed(observed, ego.t), ctx.work, len(r), int(lane), rear,
+                        speed, float(length), out)
     out = out.astype(bool)
     # a duplicate is the same trajectory as the first 'brake now' rollout
     first = [m for m in range(len(r)) if r.status[m] == RolloutStatus.FEASIBLE and r.omega_step[m] == 0]
@@ -315,11 +318,6 @@ def box_danger(ctx, r: int, lane: int, p_lo: float, p_hi: float, v_lo: float, v_
                length: float, shield: Shield | None = None) -> bool:
     """The kernel's box test for rollout r of the family last computed by ``rollout_occupancy``
     (the workspace of ``ctx`` holds it): can some pursuer of the box catch the rollout?"""
-    a, w = ctx.arrays, ctx.work_arrays
-    sx, sv, scap = (-math.inf, 0.0, math.inf) if shield is None else (shield.front, shield.speed, shield.lane_end)
-    return bool(K.box_danger(float(a.fp[K.P_DT]), float(a.fp[K.P_A_ODD]), float(a.fp[K.P_D_ODD]),
-                             float(a.fp[K.P_FOLLOW_DELAY]),
-                             a.path_lane, a.path_off, a.path_n, a.path_vcap, a.lane_path0, a.lane_slot,
-                             w.mi, w.WIN, w.OCC_LO, w.OCC_HI, w.OCC_PRES, w.OCC_CERT, w.EP, int(r), int(lane),
-                             float(p_lo), float(p_hi), float(v_lo), float(v_hi), float(length),
-                             float(sx), float(sv), float(scap)))
+    sh = NO_SHIELD if shield is None else (float(shield.front), float(shield.speed), float(shield.lane_end))
+    box = (float(p_lo), float(p_hi), float(v_lo), float(v_hi), float(length))
+    return bool(box_danger_kernel(ctx.kernel, ctx.work, int(r), int(lane), box, sh))

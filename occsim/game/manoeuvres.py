@@ -22,8 +22,9 @@ from enum import Enum, IntEnum
 
 import numpy as np
 
-from occsim.game import _danger_kernels as K
 from occsim.game.ego import EgoLimits, EgoState
+from occsim.game.kernels import records as R
+from occsim.game.kernels.rollout import rollout_kernel
 
 
 class Longitudinal(Enum):
@@ -59,12 +60,12 @@ LONGITUDINALS = (Longitudinal.MAX_BRAKE, Longitudinal.MILD_BRAKE, Longitudinal.G
 class RolloutStatus(IntEnum):
     """Why a rollout was kept or rejected (values shared with the kernel)."""
 
-    FEASIBLE = K.ST_FEASIBLE
-    OFF_ROAD = K.ST_OFF_ROAD
-    COLLISION = K.ST_COLLISION
-    NO_OMEGA = K.ST_NO_OMEGA
-    HEADING = K.ST_HEADING
-    DUPLICATE = K.ST_DUPLICATE
+    FEASIBLE = R.ST_FEASIBLE
+    OFF_ROAD = R.ST_OFF_ROAD
+    COLLISION = R.ST_COLLISION
+    NO_OMEGA = R.ST_NO_OMEGA
+    HEADING = R.ST_HEADING
+    DUPLICATE = R.ST_DUPLICATE
 
 
 @dataclass(frozen=True)
@@ -234,20 +235,23 @@ def rollouts_from_work(ego: EgoState, work, n: int, limits: EgoLimits, v_cap: fl
     """Copy the kernel workspace into a Rollouts (the first n rollouts)."""
     mi, mf = work.mi[:n].copy(), work.mf[:n].tolist()
     N = work.S.shape[1]
-    mask = np.arange(N)[None, :] < mi[:, 1:2]
+    mask = np.arange(N)[None, :] < mi[:, R.MI_N_STEPS:R.MI_N_STEPS + 1]
     arr = [np.where(mask, a[:n], np.nan) for a in (work.S, work.L, work.VLON, work.VLAT)]
     v0 = ego.v_lat if abs(ego.v_lat) > v_lat_eps else 0.0
-    mans = [Manoeuvre(longitudinal=LONGITUDINALS[a_idx], a_lon=f[0], l_target=f[1], lat_delay=f[2],
-                      lat_duration=f[3] if lat == 1 else 0.0, v_lat_start=v0,
-                      t_omega=om * dt if om >= 0 else np.nan, a_tail=limits.a_lon_min, v_cap=v_cap, v_floor=f[4])
-            for (om, a_idx, lat), f in zip(mi[:, [2, 3, 4]].tolist(), mf)]
-    return Rollouts(ego=ego, manoeuvres=tuple(mans), status=mi[:, 0].copy(), s=arr[0], l=arr[1],
-                    v_lon=arr[2], v_lat=arr[3], n_steps=mi[:, 1].copy(), omega_step=mi[:, 2].copy(), dt=dt)
+    cols = [R.MI_OMEGA_STEP, R.MI_ACCEL, R.MI_LATERAL]
+    mans = [Manoeuvre(longitudinal=LONGITUDINALS[a_idx], a_lon=f[R.MF_A_EFF], l_target=f[R.MF_L_TARGET],
+                      lat_delay=f[R.MF_DELAY], lat_duration=f[R.MF_T_LAT] if lat == 1 else 0.0, v_lat_start=v0,
+                      t_omega=om * dt if om >= 0 else np.nan, a_tail=limits.a_lon_min, v_cap=v_cap,
+                      v_floor=f[R.MF_V_FLOOR])
+            for (om, a_idx, lat), f in zip(mi[:, cols].tolist(), mf)]
+    return Rollouts(ego=ego, manoeuvres=tuple(mans), status=mi[:, R.MI_STATUS].copy(), s=arr[0], l=arr[1],
+                    v_lon=arr[2], v_lat=arr[3], n_steps=mi[:, R.MI_N_STEPS].copy(),
+                    omega_step=mi[:, R.MI_OMEGA_STEP].copy(), dt=dt)
 
 
 def roll_out(ego: EgoState, observed, ctx) -> Rollouts:
     """Roll out the manoeuvre family from ``ego`` against ``observed`` (a GameContext ctx)."""
-    n = ctx.call(K.rollout_kernel, ctx.kernel, ctx.kernel_observed(observed, ego.t), float(ego.s), float(ego.l),
+    n = ctx.call(rollout_kernel, ctx.kernel, ctx.kernel_observed(observed, ego.t), float(ego.s), float(ego.l),
                  float(ego.v_lon), float(ego.v_lat), ctx.work)
     return rollouts_from_work(ego, ctx.work_arrays, n, ctx.limits, ctx.v_cap, ctx.manoeuvres.dt,
                               ctx.manoeuvres.v_lat_eps)

@@ -32,8 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from occsim.game import _danger_kernels as K
 from occsim.game.ego import EgoLimits
+from occsim.game.kernels.occupancy import occupancy_base_kernel
 from occsim.road.lane_graph import LaneGraph
 from occsim.road.route import Route
 
@@ -278,10 +278,9 @@ def build_occupancy_tables(route: Route, graph: LaneGraph, grid: RouteGrid, limi
     phi = np.full(shape, -np.inf, dtype=np.float32)
     ppres = np.zeros(shape, dtype=np.uint8)
     pcert = np.full(shape, np.inf, dtype=np.float32)
-    K.occupancy_base_kernel(cx, cy, hd, r_piece, r_trans, grid.psi_centres(), hl, hw,
-                            seg["lane"], seg["x"], seg["y"], seg["tx"], seg["ty"], seg["len"],
-                            seg["s"], seg["hw"], jv["lane"], jv["x"], jv["y"], jv["s"], jv["hw"],
-                            presence_margin, plo, phi, ppres, pcert)
+    occupancy_base_kernel((cx, cy, hd, r_piece, r_trans, grid.psi_centres()), (hl, hw, presence_margin),
+                          tuple(seg[n] for n in ("lane", "x", "y", "tx", "ty", "len", "s", "hw")),
+                          tuple(jv[n] for n in ("lane", "x", "y", "s", "hw")), (plo, phi, ppres, pcert))
     # a cell is the union of its pieces: touched where any piece is, present and certainly
     # covering only what every piece is / covers
     cshape = (nk, grid.n_s, grid.n_l, grid.n_psi)

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from occsim.game.ego import EgoLimits, EgoState
+from occsim.game.kernels.omega import omega_ok, safe_follow_gap
 from occsim.road.lane_graph import LaneGraph
 from occsim.game.occupancy import RouteGrid, cell_inflation
 from occsim.odd import ODD
@@ -214,9 +215,7 @@ def entry_distance(net: RoadNetwork, lane_id: str, odd: ODD, follower_delay: flo
 
 def inv_safe_state(ego: EgoState, observed, ctx) -> bool:
     """InvSafeState: is the ego state in Ω given the observed vehicles (a GameContext ``ctx``)."""
-    from occsim.game import _danger_kernels as K
-
-    ok, _ = ctx.call(K.omega_ok, ctx.kernel, ctx.kernel_observed(observed, ego.t), float(ego.s), float(ego.l),
+    ok, _ = ctx.call(omega_ok, ctx.kernel, ctx.kernel_observed(observed, ego.t), float(ego.s), float(ego.l),
                      float(ego.v_lon), float(ego.v_lat), 0.0)
     return bool(ok)
 
@@ -226,7 +225,6 @@ def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> 
     inside one own non-internal lane polygon, clear of junctions, safe gap to leaders."""
     import shapely
 
-    from occsim.game._danger_kernels import safe_follow_gap
     from occsim.game.occupancy import footprint_polygon, lane_polygon
 
     net, route, lim = ctx.net, ctx.route, ctx.limits

@@ -5,7 +5,7 @@ import pytest
 import shapely
 
 from _game_fixtures import context
-from occsim.game import _danger_kernels as K
+from occsim.game.kernels.occupancy import step_occupancy
 from occsim.game.occupancy import footprint_polygon, lane_polygon, reference_interval
 
 
@@ -94,7 +94,7 @@ def test_range_query_equals_union_of_cells():
         jb = ja + int(rng.integers(0, 3))
         pa = int(rng.integers(0, ctx.grid.n_psi))
         pb = min(pa + int(rng.integers(0, 2)), ctx.grid.n_psi - 1)
-        lo, hi, pres = K.step_occupancy(k, ia, ib, ja, jb, pa, pb, a.LO, a.HI, a.PRES, a.off, a.i0, a.nw)
+        lo, hi, pres = step_occupancy(k, (ia, ib, ja, jb, pa, pb), a.LO, a.HI, a.PRES, a.off, a.i0, a.nw)
         blo, bhi, bpres = np.inf, -np.inf, True
         for i in range(ia, ib + 1):
             row = tab._row(k, i)

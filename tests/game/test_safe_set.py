@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from _game_fixtures import context
-from occsim.game._danger_kernels import safe_follow_gap
+from occsim.game.kernels.omega import safe_follow_gap
 from occsim.game.ego import EgoState
 from occsim.game.observed import Observed
 from occsim.game.safe_set import inv_safe_state, inv_safe_state_reference

@@ -76,9 +76,9 @@ def shield_front(shield, t, d, plen):
 
 @njit(cache=True, inline="always")
 def shield_of(C, o, k0, p_lo):
-    """The shield (sx, sv, scap) of the foremost observed vehicle on lane k0 whose centre is behind p_lo
-    at the observation's time: every pursuer with rear >= p_lo is ahead of its front (one
-    overlapping its body cannot exist). sx = -inf when there is none."""
+    """The shield (sx, sv, scap) of the foremost observed vehicle on lane k0 whose centre is
+    behind p_lo at the observation's time: every pursuer with rear >= p_lo is ahead of its
+    front (one overlapping its body cannot exist). sx = -inf when there is none."""
     sx = -INF
     sv = 0.0
     for q in range(o.lane.shape[0]):

@@ -23,12 +23,14 @@ from occsim.game.kernels.records import (MAX_TARGETS, MF_A_EFF, MF_DELAY, MF_L_T
                                          ST_DUPLICATE, ST_FEASIBLE, ST_HEADING, ST_NO_OMEGA, ST_OFF_ROAD,
                                          ST_PENDING)
 
+
 @njit(cache=True)
 def rollout_kernel(C, o, s0, l0, vlon0, vlat0, W):
     """Roll out the manoeuvre family from the ego state into the workspace W.
 
-    W.S/L/VLON/VLAT[m, n] hold the states at n*dt; W.mi[m] (columns MI_*: status, n_steps, omega_step,
-    accel index, lateral flag, omega slot); W.mf[m] (MF_*: a_eff, l_target, delay, T_lat, v_floor).
+    W.S/L/VLON/VLAT[m, n] hold the states at n*dt; W.mi[m] (columns MI_*: status, n_steps,
+    omega_step, accel index, lateral flag, omega slot); W.mf[m] (columns MF_*: a_eff,
+    l_target, delay, T_lat, v_floor).
     Returns the number of rollouts.
     """
     m = rollout_prepare(C, o, s0, l0, vlon0, vlat0, W)

@@ -279,15 +279,18 @@ def _lane_polylines(graph: LaneGraph):
     return (np.concatenate(xs), np.concatenate(ys), np.concatenate(ss), np.array(off, dtype=np.int64))
 
 
-_NO_SHADOWS = (np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.bool_))
+_NO_SHADOWS = KC.KernelShadows(lane=np.zeros(0, dtype=np.int64), lo=np.zeros(0), hi=np.zeros(0), v_hi=np.zeros(0),
+                               open_rear=np.zeros(0, dtype=np.bool_))
 
 
-def _shadow_arrays(shadows: ShadowArrays | None):
+def _shadow_arrays(shadows: ShadowArrays | None) -> KC.KernelShadows:
     if shadows is None or len(shadows) == 0:
         return _NO_SHADOWS
-    return (np.ascontiguousarray(shadows.lane, dtype=np.int64), np.ascontiguousarray(shadows.lo, dtype=np.float64),
-            np.ascontiguousarray(shadows.hi, dtype=np.float64), np.ascontiguousarray(shadows.v_hi, dtype=np.float64),
-            np.ascontiguousarray(shadows.open_rear, dtype=np.bool_))
+    return KC.KernelShadows(lane=np.ascontiguousarray(shadows.lane, dtype=np.int64),
+                            lo=np.ascontiguousarray(shadows.lo, dtype=np.float64),
+                            hi=np.ascontiguousarray(shadows.hi, dtype=np.float64),
+                            v_hi=np.ascontiguousarray(shadows.v_hi, dtype=np.float64),
+                            open_rear=np.ascontiguousarray(shadows.open_rear, dtype=np.bool_))
 
 
 def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | None, ctx: GameContext) -> bool:
@@ -300,7 +303,7 @@ def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | 
     return _plan_safe_call(ctx, ctx.kernel_observed(observed, ego.t), _shadow_arrays(shadows), ego)
 
 
-def _plan_safe_call(ctx: GameContext, ko: KC.KernelObserved, prepared: tuple, ego: EgoState,
+def _plan_safe_call(ctx: GameContext, ko: KC.KernelObserved, prepared: KC.KernelShadows, ego: EgoState,
                     reference: bool = False) -> bool:
     """``reference``: the kernel's plain algorithm, which the default answers exactly like
     while doing less work (``kernels.plan_safe.plan_safe_kernel``)."""
@@ -321,11 +324,11 @@ class PlanSafeQueries:
         self._at: dict[float, KC.KernelObserved] = {}
 
     @staticmethod
-    def prepare(shadows: ShadowArrays | None) -> tuple:
+    def prepare(shadows: ShadowArrays | None) -> KC.KernelShadows:
         """The shadows as the kernel takes them."""
         return _shadow_arrays(shadows)
 
-    def __call__(self, ego: EgoState, prepared: tuple) -> bool:
+    def __call__(self, ego: EgoState, prepared: KC.KernelShadows) -> bool:
         """``plan_safe(ego, shadows, observed, ctx)`` for ``prepared = prepare(shadows)``."""
         ko = self._at.get(ego.t)
         if ko is None:
@@ -384,8 +387,8 @@ def closed_loop_verdicts(ego: EgoState, pursuer: Pursuer | None, shadows: Shadow
     r = rollouts_from_work(ego, ctx.work_arrays, n, ctx.limits, ctx.v_cap, ctx.manoeuvres.dt,
                            ctx.manoeuvres.v_lat_eps)
     n_boxes = 0
-    for i in range(len(sh[0])):
-        n_boxes += int(sh[2][i] - sh[1][i] >= ctx.odd.l_min) + int(sh[4][i])
+    for i in range(len(sh.lane)):
+        n_boxes += int(sh.hi[i] - sh.lo[i] >= ctx.odd.l_min) + int(sh.open_rear[i])
     prog = r.progress()
     feas = r.feasible
     keys = [(bool(feas[m]), bool(esc[m]), int(cov[m]), float(prog[m]) if feas[m] else -np.inf, -m)

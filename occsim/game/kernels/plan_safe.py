@@ -17,20 +17,22 @@ from occsim.game.kernels.rollout import rollout_kernel, rollout_prepare, rollout
 
 
 @njit(cache=True)
-def shadow_boxes(C, k, lo, hi, v_hi, open_rear, out):
-    """The pursuer boxes (rows of BOX_* columns) of one shadow on lane k into out; their count.
-    A shadow shorter than l_min holds none; an open rear adds the vehicles that may still
-    enter: fronts up to the open-rear window behind the lane start at any legal speed."""
+def shadow_boxes(C, shadows, i, out):
+    """The pursuer boxes (rows of BOX_* columns) of shadow i into out; their count. A shadow
+    shorter than l_min holds none; an open rear adds the vehicles that may still enter: fronts
+    up to the open-rear window behind the lane start at any legal speed."""
+    lo = shadows.lo[i]
+    hi = shadows.hi[i]
     plen = C.fp[P_L_MIN]
-    vmax = C.lane_vmax[k]
+    vmax = C.lane_vmax[shadows.lane[i]]
     n = 0
     if hi - lo >= plen:
         out[n, BOX_P_LO] = lo
         out[n, BOX_P_HI] = hi - plen
         out[n, BOX_V_LO] = 0.0
-        out[n, BOX_V_HI] = min(v_hi, vmax)
+        out[n, BOX_V_HI] = min(shadows.v_hi[i], vmax)
         n += 1
-    if open_rear:
+    if shadows.open_rear[i]:
         out[n, BOX_P_LO] = lo - plen - vmax * C.fp[P_OPEN_REAR_T]
         out[n, BOX_P_HI] = lo - plen
         out[n, BOX_V_LO] = 0.0
@@ -151,8 +153,8 @@ def plan_safe_kernel(C, o, shadows, ego, W, reference):
     rollout does not depend on the order they are tried in, and a manoeuvre the full family
     marks a duplicate has the trajectory of the one it duplicates), and answers False as
     soon as a box's corner state is escaped by no rollout (``shadow_covered``).
-    ``shadows`` = (lane, lo, hi, v_hi, open_rear) arrays (``closed_loop._shadow_arrays``)."""
-    sh_lane, sh_lo, sh_hi, sh_vhi, sh_open = shadows
+    ``shadows``: a ``KernelShadows``."""
+    sh_lane = shadows.lane
     s, l, vlon, vlat = ego
     if reference:
         n_roll = rollout_kernel(C, o, s, l, vlon, vlat, W)
@@ -180,7 +182,7 @@ def plan_safe_kernel(C, o, shadows, ego, W, reference):
     budget = int(C.fp[P_MAX_BOXES])
     boxes = np.empty((MAX_SHADOW_BOXES, N_BOX))
     for i in range(sh_lane.shape[0]):
-        nb = shadow_boxes(C, sh_lane[i], sh_lo[i], sh_hi[i], sh_vhi[i], sh_open[i], boxes)
+        nb = shadow_boxes(C, shadows, i, boxes)
         for b in range(nb):
             shield = shield_of(C, o, sh_lane[i], boxes[b, BOX_P_LO])
             ok, budget = shadow_covered(C, o, W, occ_done, n_roll, sh_lane[i], boxes[b], budget, shield,
@@ -193,10 +195,10 @@ def plan_safe_kernel(C, o, shadows, ego, W, reference):
 @njit(cache=True)
 def closed_loop_kernel(C, o, shadows, ego, pursuer, W, escapes, covers):
     """Per rollout: does it escape the detected pursuer, and how many of the shadows' pursuer
-    boxes does it escape on its own. ``shadows`` = (lane, lo, hi, v_hi, open_rear) arrays,
+    boxes does it escape on its own. ``shadows``: a ``KernelShadows``,
     ``ego`` = (s, l, v_lon, v_lat), ``pursuer`` = (lane (< 0: none), rear, length, speed).
     Returns the number of rollouts."""
-    sh_lane, sh_lo, sh_hi, sh_vhi, sh_open = shadows
+    sh_lane = shadows.lane
     pk, p_rear, p_len, p_v = pursuer
     n_roll = rollout_kernel(C, o, ego[0], ego[1], ego[2], ego[3], W)
     n_sh = sh_lane.shape[0]
@@ -216,7 +218,7 @@ def closed_loop_kernel(C, o, shadows, ego, pursuer, W, escapes, covers):
         if pk < 0 or not box_danger(C, W, r, pk, (p_rear, p_rear, p_v, p_v, p_len), NO_SHIELD):
             escapes[r] = 1
         for i in range(n_sh):
-            nb = shadow_boxes(C, sh_lane[i], sh_lo[i], sh_hi[i], sh_vhi[i], sh_open[i], boxes)
+            nb = shadow_boxes(C, shadows, i, boxes)
             for b in range(nb):
                 shield = shield_of(C, o, sh_lane[i], boxes[b, BOX_P_LO])
                 box = (boxes[b, BOX_P_LO], boxes[b, BOX_P_HI], boxes[b, BOX_V_LO], boxes[b, BOX_V_HI], plen)

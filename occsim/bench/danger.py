@@ -6,7 +6,8 @@ import time
 
 import numpy as np
 
-from occsim.game.closed_loop import GameContext, plan_safe
+from occsim.game.closed_loop import plan_safe
+from occsim.game.context import GameContext
 from occsim.game.ego import EgoState
 from occsim.game.observed import Observed
 from occsim.hidden.shadows import ShadowArrays

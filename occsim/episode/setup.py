@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from occsim.episode.sensing import SensingContext
-from occsim.game.closed_loop import GameContext
+from occsim.game.context import GameContext
 from occsim.game.ego import EgoLimits
 from occsim.planning.context import PlanningContext
 from occsim.road.lane_graph import lanes_of_interest

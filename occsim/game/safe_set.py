@@ -26,7 +26,7 @@ import numpy as np
 from occsim.game.ego import EgoLimits, EgoState
 from occsim.game.kernels.omega import omega_ok, safe_follow_gap
 from occsim.road.lane_graph import LaneGraph
-from occsim.game.occupancy import RouteGrid, cell_inflation
+from occsim.game.route_grid import RouteGrid, cell_inflation
 from occsim.odd import ODD
 from occsim.road.lanes import RoadNetwork
 from occsim.road.route import Route

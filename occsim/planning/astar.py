@@ -114,38 +114,56 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     ``v_cap_many(s)``: ``v_cap`` for an array of arc lengths (the seeds' caps come from it
     when given; it must agree with ``v_cap`` element by element).
     """
-    t0 = time.perf_counter()
-    dt = spec.step_s
-    n_steps = spec.horizon_steps
-    cap_root = v_cap(root.s)
+    return _Search(root, spec, actions, v_cap, a_max, accept, penalty, root_payload, max_expansions,
+                   max_checks, tail_room, v_cap_many).run(seeds)
 
-    tail = spec.tail_s
 
-    def h(k: int, st: EgoState) -> float:
+class _Search:
+    """One run of :func:`search`: its fixed inputs, its counters (``expanded``, ``generated``)
+    and its incumbent (the best complete plan so far, whose cost ``bound`` prunes the rest)."""
+
+    def __init__(self, root, spec, actions, v_cap, a_max, accept, penalty, root_payload, max_expansions,
+                 max_checks, tail_room, v_cap_many):
+        self.t0 = time.perf_counter()
+        self.root, self.spec, self.actions, self.a_max = root, spec, actions, a_max
+        self.v_cap, self.v_cap_many, self.accept, self.penalty, self.tail_room = v_cap, v_cap_many, accept, penalty, tail_room
+        self.max_expansions, self.max_checks = max_expansions, max_checks
+        self.dt = spec.step_s
+        self.n_steps = spec.horizon_steps
+        self.cap_root = v_cap(root.s)
+        self.tail = spec.tail_s
+        self.step = SK.SearchStep(actions, self.dt, spec.v_lat_max, self.cap_root, a_max, spec.resolution_s,
+                                  spec.resolution_l, spec.resolution_v)
+        self.start = Node(k=0, state=root, action=(0.0, 0.0), g=0.0, payload=root_payload)
+        self.expanded = self.generated = 0
+        # node times accumulate step by step, as the search's children do
+        times = [root.t]
+        for _ in range(self.n_steps):
+            times.append(times[-1] + self.dt)
+        self.times = times[1:]
+        self.incumbent: Node | None = None
+        self.bound = np.inf
+
+    def h(self, k: int, st: EgoState) -> float:
         # the tail is left out: still admissible (its cost is never negative), and a heuristic
         # that weighs the speed over the tail too steers a small budget into fast nodes that
         # the safety checks then reject
-        remaining = (n_steps - k) * dt
-        return cap_root * remaining - max_progress(st.v_lon, cap_root, a_max, remaining)
+        remaining = (self.n_steps - k) * self.dt
+        return self.cap_root * remaining - max_progress(st.v_lon, self.cap_root, self.a_max, remaining)
 
-    def tail_cost(child: EgoState) -> float:
-        reach = max_progress(child.v_lon, cap_root, a_max, tail)
-        if tail_room is not None:
-            reach = min(reach, tail_room(child))
-        return cap_root * tail - reach
+    def tail_cost(self, child: EgoState) -> float:
+        reach = max_progress(child.v_lon, self.cap_root, self.a_max, self.tail)
+        if self.tail_room is not None:
+            reach = min(reach, self.tail_room(child))
+        return self.cap_root * self.tail - reach
 
-    step = SK.SearchStep(actions, dt, spec.v_lat_max, cap_root, a_max, spec.resolution_s, spec.resolution_l,
-                         spec.resolution_v)
-
-    start = Node(k=0, state=root, action=(0.0, 0.0), g=0.0, payload=root_payload)
-    expanded = generated = 0
-
-    def seed_plans(seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
+    def seed_plans(self, seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
         """(cost, index, states (n, 4), actions, edge costs) of every seed whose kinematics
         stay inside the lattice's limits, computed for all seeds at once: what each plan would
         cost if it passed every check (no checks run here), with ``lattice.edge_ends``."""
         if not seqs:
             return []
+        n_steps, dt, root, v_cap, v_cap_many = self.n_steps, self.dt, self.root, self.v_cap, self.v_cap_many
         acts = np.array(seqs, dtype=np.float64).reshape(len(seqs), n_steps, 2)
         m = len(seqs)
         X = np.empty((m, n_steps, 4))
@@ -155,102 +173,112 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
         for k in range(n_steps):
             cap = v_cap_many(s) if v_cap_many is not None else np.array([v_cap(x) for x in s.tolist()])
             s1, l, v, vl = edge_ends(s, l, v, vl, acts[:, k, 0], acts[:, k, 1], dt)
-            ok &= (v <= cap + 1e-9) & (np.abs(vl) <= spec.v_lat_max + 1e-9)
+            ok &= (v <= cap + 1e-9) & (np.abs(vl) <= self.spec.v_lat_max + 1e-9)
             cost[:, k] = np.maximum(cap * dt - (s1 - s), 0.0)
             s = s1
             X[:, k] = np.column_stack((s, l, v, vl))
-        cost += penalty(X[:, :, 0].ravel(), X[:, :, 1].ravel(), acts[:, :, 0].ravel(),
-                        acts[:, :, 1].ravel()).reshape(m, n_steps)
+        cost += self.penalty(X[:, :, 0].ravel(), X[:, :, 1].ravel(), acts[:, :, 0].ravel(),
+                             acts[:, :, 1].ravel()).reshape(m, n_steps)
         out = []
         for i in np.nonzero(ok)[0].tolist():
             costs = cost[i].tolist()
             fs, fl, fv, fvl = X[i, -1].tolist()
-            costs[-1] += tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=times[-1]))
+            costs[-1] += self.tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=self.times[-1]))
             g = 0.0
             for c in costs:
                 g += c
             out.append((g, i, X[i], [(float(x), float(y)) for x, y in acts[i].tolist()], costs))
         return out
 
-    # node times accumulate step by step, as the search's children do
-    times = [root.t]
-    for _ in range(n_steps):
-        times.append(times[-1] + dt)
-    times = times[1:]
-
-    incumbent: Node | None = None
-    # seeds are checked cheapest first, so the first that passes is the incumbent and every
-    # seed that could not beat it costs no check; they share prefixes (the edge-out creeps,
-    # the previous plan), so each (node, action) is checked once
-    seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
-    order = sorted(seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]), key=lambda p: (p[0], p[1]))
-    for cost, _, states, acts, costs in order:
-        if (incumbent is not None and cost >= incumbent.g) or generated >= max_checks:
-            break
-        node = start
-        for k, (a, c) in enumerate(zip(acts, costs)):
-            key = (node, a[0], a[1])
-            if key not in seen:
-                if generated >= max_checks:
-                    node = None
-                    break
-                generated += 1
-                cs, cl, cv, cvl = states[k].tolist()
-                child = EgoState(s=cs, l=cl, v_lon=cv, v_lat=cvl, t=times[k])
-                ok, payload = accept(node, child, a)
-                seen[key] = Node(k=node.k + 1, state=child, action=a, g=node.g + c, parent=node,
-                                 payload=payload) if ok else None
-            node = seen[key]
-            if node is None:
+    def seed_incumbent(self, seeds) -> None:
+        """Check the seeds cheapest first: the first that passes is the incumbent, and every
+        seed that could not beat it costs no check. They share prefixes (the edge-out creeps,
+        the previous plan), so each (node, action) is checked once."""
+        n_steps, times, accept = self.n_steps, self.times, self.accept
+        seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
+        order = sorted(self.seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]),
+                       key=lambda p: (p[0], p[1]))
+        for cost, _, states, acts, costs in order:
+            if (self.incumbent is not None and cost >= self.incumbent.g) or self.generated >= self.max_checks:
                 break
-        if node is not None:
-            incumbent = node
-    bound = incumbent.g if incumbent is not None else np.inf
-    heap = [(h(0, root), 0, start)]
-    counter = 1
-    closed: set[tuple] = set()
-    best_partial = start
-    while heap:
-        entry = heapq.heappop(heap)
-        f, node = entry[0], entry[2]
-        if f >= bound - 1e-9:
-            break  # nothing left can beat the incumbent
-        if node is None:
-            # a child pushed as plain values: it becomes a Node only now that it is popped
-            _, _, _, parent, s1, l1, v1, vl1, a, g, key = entry
+            node = self.start
+            for k, (a, c) in enumerate(zip(acts, costs)):
+                key = (node, a[0], a[1])
+                if key not in seen:
+                    if self.generated >= self.max_checks:
+                        node = None
+                        break
+                    self.generated += 1
+                    cs, cl, cv, cvl = states[k].tolist()
+                    child = EgoState(s=cs, l=cl, v_lon=cv, v_lat=cvl, t=times[k])
+                    ok, payload = accept(node, child, a)
+                    seen[key] = Node(k=node.k + 1, state=child, action=a, g=node.g + c, parent=node,
+                                     payload=payload) if ok else None
+                node = seen[key]
+                if node is None:
+                    break
+            if node is not None:
+                self.incumbent = node
+        self.bound = self.incumbent.g if self.incumbent is not None else np.inf
+
+    def run(self, seeds) -> SearchResult:
+        self.seed_incumbent(seeds)
+        n_steps, spec, dt = self.n_steps, self.spec, self.dt
+        heap = [(self.h(0, self.root), 0, self.start)]
+        self.counter = 1
+        closed: set[tuple] = set()
+        best_partial = self.start
+        while heap:
+            entry = heapq.heappop(heap)
+            f, node = entry[0], entry[2]
+            if f >= self.bound - 1e-9:
+                break  # nothing left can beat the incumbent
+            if node is None:
+                # a child pushed as plain values: it becomes a Node only now that it is popped
+                _, _, _, parent, s1, l1, v1, vl1, a, g, key = entry
+                if key in closed:
+                    continue
+                node = Node(k=parent.k + 1, state=EgoState(s=s1, l=l1, v_lon=v1, v_lat=vl1, t=parent.state.t + dt),
+                            action=a, g=g, parent=parent, checked=False, key=key)
+            if node.k == n_steps:
+                return self.result(node, True)
+            key = node.key or node_key(node.k, node.state.s, node.state.l, node.state.v_lon, node.state.v_lat, spec)
             if key in closed:
                 continue
-            node = Node(k=parent.k + 1, state=EgoState(s=s1, l=l1, v_lon=v1, v_lat=vl1, t=parent.state.t + dt),
-                        action=a, g=g, parent=parent, checked=False, key=key)
-        if node.k == n_steps:
-            return SearchResult(tuple(node.path()), True, expanded, generated, (time.perf_counter() - t0) * 1e3)
-        key = node.key or node_key(node.k, node.state.s, node.state.l, node.state.v_lon, node.state.v_lat, spec)
-        if key in closed:
-            continue
-        if not node.checked:
-            # lazy checking: a child is checked only when it is the best open node, so the
-            # many children A* never pops cost no safety check (the check budget counts these)
-            if generated >= max_checks:
+            if not node.checked:
+                # lazy checking: a child is checked only when it is the best open node, so the
+                # many children A* never pops cost no safety check (the check budget counts these)
+                if self.generated >= self.max_checks:
+                    break
+                self.generated += 1
+                ok, payload = self.accept(node.parent, node.state, node.action)
+                if not ok:
+                    continue
+                node.payload, node.checked = payload, True
+            closed.add(key)
+            if (node.k, -node.g) > (best_partial.k, -best_partial.g):
+                best_partial = node
+            if self.expanded >= self.max_expansions or self.generated >= self.max_checks:
                 break
-            generated += 1
-            ok, payload = accept(node.parent, node.state, node.action)
-            if not ok:
-                continue
-            node.payload, node.checked = payload, True
-        closed.add(key)
-        if (node.k, -node.g) > (best_partial.k, -best_partial.g):
-            best_partial = node
-        if expanded >= max_expansions or generated >= max_checks:
-            break
-        expanded += 1
+            self.expanded += 1
+            self.expand(node, heap, closed)
+        if self.incumbent is not None:
+            return self.result(self.incumbent, True)
+        return self.result(best_partial if best_partial.k > 0 else None, False)
+
+    def expand(self, node: Node, heap: list, closed: set) -> None:
+        """Push ``node``'s children worth pushing; a child that completes a plan is checked at
+        once and, if it passes, becomes the incumbent."""
+        n_steps, dt = self.n_steps, self.dt
         st = node.state
-        cap = v_cap(st.s)
+        cap = self.v_cap(st.s)
         k1 = node.k + 1
         # the children's kinematics, keys and costs for the whole action set in one kernel
         # call; only those worth pushing become Python values
-        live, C, base, h_all, keys = SK.expand_children(st.s, st.l, st.v_lon, st.v_lat, cap, (n_steps - k1) * dt, step)
-        A = actions[live]
-        g_all = node.g + base + penalty(C[:, SK.S], C[:, SK.L], A[:, SK.A_LON], A[:, SK.A_LAT])
+        live, C, base, h_all, keys = SK.expand_children(st.s, st.l, st.v_lon, st.v_lat, cap, (n_steps - k1) * dt,
+                                                        self.step)
+        A = self.actions[live]
+        g_all = node.g + base + self.penalty(C[:, SK.S], C[:, SK.L], A[:, SK.A_LON], A[:, SK.A_LAT])
         for (ks, kl, kv, kvl), (s1, l1, v1, vl1), (a_lon, a_lat), g, hh in zip(
                 keys.tolist(), C.tolist(), A.tolist(), g_all.tolist(), h_all.tolist()):
             ckey = (k1, ks, kl, kv, kvl)
@@ -261,22 +289,21 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
                 # a complete plan is checked at once: if it passes it is the new incumbent
                 # (branch and bound), kept even if the budget runs out before it would be popped
                 child = EgoState(s=s1, l=l1, v_lon=v1, v_lat=vl1, t=st.t + dt)
-                g += tail_cost(child)
-                if g + hh >= bound or generated >= max_checks:
+                g += self.tail_cost(child)
+                if g + hh >= self.bound or self.generated >= self.max_checks:
                     continue
-                generated += 1
-                ok, payload = accept(node, child, a)
+                self.generated += 1
+                ok, payload = self.accept(node, child, a)
                 if ok:
-                    incumbent = Node(k=k1, state=child, action=a, g=g, parent=node, payload=payload, key=ckey)
-                    bound = g
+                    self.incumbent = Node(k=k1, state=child, action=a, g=g, parent=node, payload=payload, key=ckey)
+                    self.bound = g
                 continue
-            if g + hh >= bound:
+            if g + hh >= self.bound:
                 continue
             # most pushed children are never popped: plain values until they are
-            heapq.heappush(heap, (g + hh, counter, None, node, s1, l1, v1, vl1, a, g, ckey))
-            counter += 1
-    elapsed = (time.perf_counter() - t0) * 1e3
-    if incumbent is not None:
-        return SearchResult(tuple(incumbent.path()), True, expanded, generated, elapsed)
-    nodes = tuple(best_partial.path()) if best_partial.k > 0 else ()
-    return SearchResult(nodes, False, expanded, generated, elapsed)
+            heapq.heappush(heap, (g + hh, self.counter, None, node, s1, l1, v1, vl1, a, g, ckey))
+            self.counter += 1
+
+    def result(self, last: Node | None, complete: bool) -> SearchResult:
+        nodes = tuple(last.path()) if last is not None else ()
+        return SearchResult(nodes, complete, self.expanded, self.generated, (time.perf_counter() - self.t0) * 1e3)

@@ -8,7 +8,7 @@ from functools import cached_property
 
 import numpy as np
 
-from occsim.game.closed_loop import GameContext
+from occsim.game.context import GameContext
 from occsim.game.ego import EgoLimits
 from occsim.hidden.hidden_set import VisibleIntervals
 from occsim.road.lane_graph import LaneGraph

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 from functools import partial
 
-import numpy as np
 
 from occsim.game.closed_loop import PlanSafeQueries, plan_safe
 from occsim.game.ego import EgoState

@@ -20,7 +20,7 @@ from occsim.scenarios.model import Scenario
 from occsim.sim import pursuers as pursuer_rules
 from occsim.sim.session import STEP_LENGTH_S, SumoSession
 from occsim.sim.snapshot import EgoPose, Snapshot, VehicleArrays, VehicleKind
-from occsim.sim.traffic import BACKGROUND_TYPE, write_flow_file
+from occsim.sim.traffic import write_flow_file
 
 EGO_ID = "ego"
 #: SUMO speed mode of scripted vehicles: regard the safe speed, the maximum acceleration and

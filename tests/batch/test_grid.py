@@ -6,7 +6,7 @@ import sys
 import pytest
 
 from occsim.errors import OccsimInputError
-from occsim.batch.grid import RunSpec, TracePolicy, load_experiment
+from occsim.batch.grid import RunSpec, load_experiment
 from occsim.scenarios.validation import flatten
 from occsim.planning.base import PlannerKind
 

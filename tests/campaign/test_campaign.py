@@ -15,7 +15,7 @@ from occsim.cli import main
 from occsim.errors import OccsimInputError
 from occsim.campaign.campaign import CAMPAIGN_TOML, campaign_runs
 from occsim.campaign.runs import check_spaces
-from occsim.campaign.config import FalsifySettings, load_campaign, parse_campaign, select
+from occsim.campaign.config import FalsifySettings, load_campaign, select
 from occsim.campaign.report import safety_failures, summarise_campaign
 from occsim.campaign.space import LaneOption, SampleSpace, draw_sample, draw_samples
 from occsim.campaign.replay import file_stem, write_replay

@@ -4,11 +4,10 @@ shadows, and a vectorised pursuit simulator with exact rectangle overlap."""
 from __future__ import annotations
 
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 
-from occsim.game.closed_loop import GameContext
+from occsim.game.context import GameContext
 from occsim.game.ego import EgoLimits, EgoState
 from occsim.hidden.shadows import ShadowArrays
 from occsim.road.route import build_route

@@ -3,7 +3,8 @@
 import numpy as np
 
 from _game_fixtures import context
-from occsim.game.danger import Shield, box_danger, box_danger_reference, rollout_occupancy
+from occsim.game.danger import Shield, box_danger, rollout_occupancy
+from occsim.game.danger_reference import box_danger_reference
 from occsim.game.ego import EgoState
 from occsim.game.observed import Observed
 

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 import shapely
-from shapely.geometry import Point
 
 from occsim.perception.fov import OccluderPredictor, fov_polygon, predicted_occluders
 from occsim.perception.occluders import Occluders

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import shapely
 from shapely.geometry import LineString, Polygon
 
 from occsim.perception.occluders import Occluders

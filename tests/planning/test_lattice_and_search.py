@@ -117,7 +117,6 @@ def test_max_progress_is_an_upper_bound_of_reachable_distance():
 
 
 def test_following_a_plan_at_the_tick_reproduces_its_waypoints():
-    spec = LatticeSpec(horizon_steps=3)
     st = EgoState(s=0.0, l=0.0, v_lon=8.0, v_lat=0.0, t=0.0)
     acts = np.array([[2.0, 2.0], [0.0, -2.0], [-4.0, 0.0]])
     states = [st]

@@ -1,6 +1,5 @@
 """Fig. 8 snapshots: the game captured from a real episode and drawn."""
 
-import numpy as np
 from PIL import Image
 
 from occsim.reporting.snapshots import capture, snapshot_figure

@@ -25,6 +25,6 @@ reading a field is a pointer load.
 The slow references live beside the public wrappers and tests check that both agree:
 ``occupancy.reference_interval`` (shapely) for the tables, ``manoeuvres.Manoeuvre.states``
 (closed form) for the rollouts, ``safe_set.inv_safe_state_reference`` (shapely) for Ω and
-``danger.box_danger_reference`` (plain Python) for the danger test. Every kernel compiles
+``danger_reference.box_danger_reference`` (plain Python) for the danger test. Every kernel compiles
 lazily on first call (cache=True).
 """

@@ -1,7 +1,7 @@
 """Layouts of the kernels' records: named columns and capacities.
 
 Module-level ints are compile-time constants inside numba, so the kernels and the Python code
-that allocates or reads the workspace (``closed_loop.GameContext.build``,
+that allocates or reads the workspace (``context.GameContext.build``,
 ``manoeuvres.rollouts_from_work``) use the same names.
 """
 

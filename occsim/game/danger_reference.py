@@ -1,0 +1,130 @@
+"""The slow, plain-Python twin of the kernel's box danger test (``danger.box_danger``), written
+as "enumerate the lane paths, then walk the time steps with a per-lane follower record" so
+that the agreement test compares two independent readings of the same model
+(docs/DESIGN.md §1.7)."""
+
+from __future__ import annotations
+
+import math
+
+from occsim.game.danger import RolloutOccupancy, Shield
+
+
+def _dmin(v, t, d):
+    return v * t - 0.5 * d * t * t if t < v / d else v * v / (2 * d)
+
+
+def _dmax(v, t, a, V):
+    if v >= V:
+        return v * t
+    t1 = (V - v) / a
+    return v * t + 0.5 * a * t * t if t <= t1 else v * t1 + 0.5 * a * t1 * t1 + V * (t - t1)
+
+
+def _time_to_cover(dist, v, a, V):
+    """Earliest time [s] in which full acceleration from v (cap V) covers dist [m]."""
+    if dist <= 0:
+        return 0.0
+    v = min(v, V)
+    t1 = (V - v) / a
+    d1 = v * t1 + 0.5 * a * t1 * t1
+    return (-v + math.sqrt(v * v + 2 * a * dist)) / a if dist <= d1 else t1 + (dist - d1) / V
+
+
+def _follow(u, tau, a, d, V, delay):
+    """Follower displacement: free for ``delay``, then braking (tau = inf: until it stops)."""
+    if tau <= delay:
+        return _dmax(u, tau, a, V)
+    x1, u1 = _dmax(u, delay, a, V), min(V, u + a * delay)
+    return x1 + (u1 * u1 / (2 * d) if math.isinf(tau) else _dmin(u1, tau - delay, d))
+
+
+def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: float, p_hi: float,
+                         v_lo: float, v_hi: float, length: float, shield: Shield | None = None) -> bool:
+    """Plain-Python version of the kernel's box test for rollout r (same model, written as
+    'enumerate paths, then walk the steps with a per-lane follower record')."""
+    dt, a, d = ctx.manoeuvres.dt, ctx.odd.a_max, ctx.odd.d_max
+    delay = ctx.danger.follower_delay
+    nf = int(occ.n_steps[r]) - 1
+
+    def pushed(t):
+        return -math.inf if shield is None else min(shield.front + _dmin(shield.speed, t, d), shield.lane_end) + length
+
+    def lowest_front(t):
+        return max(p_lo + length + _dmin(v_lo, t, d), pushed(t))
+
+    def highest_front(t, V):
+        return max(p_hi + length + _dmax(v_hi, t, a, V), pushed(t))
+
+    def speed_bound(u):
+        return u if shield is None else max(u, shield.speed)
+
+    for path in ctx.paths_of(lane):
+        V = max(max(ctx.lane_vmax[j] for j, _ in path), v_hi, 0.0 if shield is None else shield.speed)
+        f_lo, f_hi = p_lo + length, p_hi + length
+        follow: dict[int, tuple] = {}            # q -> (t_e, X_e, U_e, entrants, U_entry)
+
+        def bound_now(n, state, base):
+            x = base
+            for q, _ in state.items():
+                j, off = path[q]
+                x = min(x, occ.cert_lo[r, j, n] + off)
+            return x
+
+        for n in range(nf):
+            t0, t1 = n * dt, (n + 1) * dt
+            lo_front = lowest_front(t0)
+            up0 = bound_now(n, follow, highest_front(t0, V))
+            for q, (j, off) in enumerate(path):
+                if ctx.lane_slot[j] < 0:
+                    continue
+                if not occ.present[r, j, n]:
+                    follow.pop(q, None)
+                elif q not in follow and occ.lo[r, j, n] <= occ.hi[r, j, n] and up0 < occ.lo[r, j, n] + off:
+                    u_ent = speed_bound(min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo))))
+                    t_arr = max(t0, _time_to_cover(off - f_hi, v_hi, a, V))
+                    if shield is not None and shield.speed > 0:
+                        t_arr = min(t_arr, max(t0, (off - length - shield.front) / shield.speed))
+                    follow[q] = (t0, up0, speed_bound(min(V, v_hi + a * t0)), lo_front < off, u_ent, t_arr)
+            up1 = bound_now(n + 1, follow, highest_front(t1, V))
+            for q, (j, off) in enumerate(path):
+                lo_, hi_ = occ.lo[r, j, n], occ.hi[r, j, n]
+                if lo_ > hi_:
+                    continue
+                if q in follow:
+                    te, xe, ue, ent, uent, t_arr = follow[q]
+                    reach = xe + _follow(ue, t1 - te, a, d, V, delay)
+                    if ent and t1 > t_arr:
+                        reach = max(reach, off + _follow(uent, t1 - t_arr, a, d, V, delay))
+                    if reach >= lo_ + off:
+                        return True
+                elif lo_front <= hi_ + off + length and up1 >= lo_ + off:
+                    return True
+        tf = nf * dt
+        upf = bound_now(nf, follow, highest_front(tf, V))
+        for q, (j, off) in enumerate(path):
+            lo_, hi_ = occ.lo[r, j, nf], occ.hi[r, j, nf]
+            if lo_ > hi_:
+                continue
+            if ctx.lane_slot[j] >= 0 and occ.present[r, j, nf]:
+                if q in follow:
+                    te, xe, ue, ent, uent, _ = follow[q]
+                    reach = xe + _follow(ue, math.inf, a, d, V, delay)
+                    if ent:
+                        reach = max(reach, off + _follow(uent, math.inf, a, d, V, delay))
+                    if reach >= lo_ + off:
+                        return True
+                    continue
+                if upf < lo_ + off:
+                    reach = upf + _follow(speed_bound(min(V, v_hi + a * tf)), math.inf, a, d, V, delay)
+                    if lowest_front(tf) < off:
+                        u2 = speed_bound(min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo))))
+                        reach = max(reach, off + _follow(u2, math.inf, a, d, V, delay))
+                    if reach >= lo_ + off:
+                        return True
+                    continue
+            # a follower held behind the stopped ego never gets past its body
+            cap = bound_now(nf, follow, math.inf)
+            if lowest_front(tf) <= hi_ + off + length and cap >= lo_ + off:
+                return True
+    return False

@@ -33,6 +33,7 @@ class SensingContext:
         sample_lane: (N,) graph index of each sample.  statics: static occluders.
         terrain: road surface (None on flat networks).  height_m: sensor height [m].
         range_m: sensor range [m].  h_min: detection height [m].
+        offset_m: sensor mounting point forward of the footprint centre [m].
     """
 
     graph: LaneGraph
@@ -43,6 +44,7 @@ class SensingContext:
     height_m: float
     range_m: float
     h_min: float
+    offset_m: float = 0.0
 
     @staticmethod
     def build(scenario: Scenario, net: RoadNetwork, route: Route, static_polygons: list[np.ndarray],
@@ -54,7 +56,8 @@ class SensingContext:
         return SensingContext(graph=graph, samples=samples, sample_lane=sample_lane,
                               statics=Occluders.from_polygons(static_polygons) if static_polygons else Occluders.empty(),
                               terrain=terrain, height_m=scenario.sensor.height_m,
-                              range_m=scenario.sensor.range_m, h_min=scenario.odd.h_min)
+                              range_m=scenario.sensor.range_m, h_min=scenario.odd.h_min,
+                              offset_m=scenario.sensor.offset_m)
 
     def sensor(self, x: float, y: float, z: float) -> Sensor:
         return Sensor(x=x, y=y, z=z, height=self.height_m, range=self.range_m)
@@ -91,8 +94,9 @@ def _axis_points(x, y, yaw, length, spacing=0.5) -> np.ndarray:
 
 def sense(ctx: SensingContext, snap: Snapshot) -> SensorFrame:
     e = snap.ego
-    sensor_z = float(ctx.road_z(np.array([[e.x, e.y]]), e.z)[0])
-    sensor = ctx.sensor(e.x, e.y, sensor_z)
+    sx, sy = e.x + ctx.offset_m * np.cos(e.yaw), e.y + ctx.offset_m * np.sin(e.yaw)
+    sensor_z = float(ctx.road_z(np.array([[sx, sy]]), e.z)[0])
+    sensor = ctx.sensor(sx, sy, sensor_z)
     o = snap.others
     n = len(o)
     detected = np.zeros(n, dtype=bool)

@@ -59,6 +59,7 @@ class EpisodeContext:
                                          horizon_steps=scenario.planner.horizon_steps,
                                          step_s=scenario.planner.step_s, statics=sensing.statics,
                                          terrain=sensing.terrain, sensor_height=scenario.sensor.height_m,
-                                         sensor_range=scenario.sensor.range_m, game=game)
+                                         sensor_range=scenario.sensor.range_m, game=game,
+                                         sensor_offset=scenario.sensor.offset_m)
         return EpisodeContext(scenario=scenario, net=net, route=route, limits=limits, sensing=sensing,
                               planning=planning)

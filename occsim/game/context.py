@@ -164,24 +164,6 @@ class GameContext:
         return KC.KernelObserved(lane=o.lane, s=o.lane_s, v=o.speed, length=o.length, width=o.width,
                                 x=o.x, y=o.y, yaw=o.yaw, dt=float(t - o.t))
 
-    @property
-    def own_lane_ids(self) -> tuple[str, ...]:
-        """Non-internal lanes of the ego's direction across the route (Ω's lanes)."""
-        out = []
-        for i in range(len(self.cross.n_band)):
-            for b in range(self.cross.n_band[i]):
-                lid = self.cross.lane_ids[i, b]
-                if self.cross.own[i, b] and not self.net.lane(lid).is_internal:
-                    out.append(lid)
-        return tuple(dict.fromkeys(out))
-
-    def slot_of_lane(self, lane_id: str) -> int:
-        for i in range(len(self.cross.n_band)):
-            for b in range(self.cross.n_band[i]):
-                if self.cross.lane_ids[i, b] == lane_id:
-                    return b
-        return -1
-
     def observed_route_s(self, observed: Observed, t: float) -> list[tuple[float, bool]]:
         """Route arc length of each observed vehicle predicted to time t (ok False off-route)."""
         return [(s, ok) for s, _, ok in self.observed_route_sl(observed, t)]

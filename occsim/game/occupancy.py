@@ -127,15 +127,7 @@ def body_margins(graph: LaneGraph, design_length: float = 5.0, design_width: flo
     curvature (turning angle per metre at its polyline vertices); 0 on straight lanes."""
     out = np.zeros(len(graph))
     for k, lane in enumerate(graph.lanes):
-        xy = lane.centre.xy
-        if len(xy) < 3:
-            continue
-        d = np.diff(xy, axis=0)
-        ln = np.hypot(d[:, 0], d[:, 1])
-        hd = np.arctan2(d[:, 1], d[:, 0])
-        turn = np.abs(np.angle(np.exp(1j * np.diff(hd))))
-        kappa = turn / (0.5 * (ln[:-1] + ln[1:]))
-        out[k] = 0.5 * design_length * 0.5 * design_width * float(kappa.max())
+        out[k] = 0.5 * design_length * 0.5 * design_width * lane.centre.max_curvature()
     return out
 
 

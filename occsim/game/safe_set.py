@@ -1,18 +1,25 @@
-"""The invariant safe set Ω (paper §V-B) and the route's cross-section.
+"""The invariant safe set Ω (paper §V-B, widened to conflict areas; docs/DESIGN.md §1.5) and
+the route's cross-section.
 
-Ω: the ego's footprint lies entirely inside one lane of its own direction (a route lane or a
-same-direction neighbour to its left), outside every junction-internal lane and junction
-area; it has no lateral motion; braking at its limit it stops inside such a lane (the stopping
-path never enters a junction); it keeps a safe distance behind its observed leader in that
-lane, both braking to a stop (the leader at the ODD's d_max, from its predicted speed); and it
-is far enough into the lane that a follower entering the lane at top speed can stop behind it
-(``entry_distance``).
-The known policy that keeps the ego in Ω is that full stop in the lane: stopped in its own lane
-and out of junctions, only a follower in that lane can reach it, and a follower brakes.
-Stopping on the opposite lane or inside a junction is not in Ω.
+Ω: the ego's footprint lies inside the lanes of one own-direction slot (the route's lanes,
+junction-internal ones included, or a same-direction neighbour to their left) and clear of
+every *foe* lane area; it has no lateral motion; braking at its limit its stopping path stays
+in such cells; it keeps a safe distance behind its observed leader in that slot, both braking
+to a stop (the leader at the ODD's d_max, from its predicted speed); and it is far enough into
+the lane under its rear that a follower entering that lane at top speed can stop behind it
+(``entry_distance``). The known policy that keeps the ego in Ω is that full stop: standing
+clear of every lane on which another vehicle could drive into its footprint, only a follower
+in its own lanes can reach it, and a follower brakes.
+
+A foe lane is any lane of the network (internal lanes included) that is not one of the ego's
+own lanes and does not leave one of them (those carry the ego's followers and leaders, whom the
+follower rule and the leader gap cover): crossing, merging and oncoming lanes. Its area is the
+centreline buffered by half its width plus the outward bulge of a vehicle body on its curves
+(``foe_bulge``). So the ego may stand inside a junction short of the first foe lane (the creep
+stop line of production stacks); stopping on the opposite lane is still not in Ω.
 
 Tabulated per route grid cell (ψ = 0): ``valid`` (every pose of the cell, footprint grown by
-the cell's inflation plus a margin, is inside one own lane polygon and clear of junctions),
+the cell's inflation plus a margin, is inside one slot's lanes and clear of the foe areas),
 ``run_end`` (end of the contiguous run of valid cells ahead: the stopping path must end before
 it) and ``slot`` (0 route lanes, 1 their left neighbours, ...).
 """
@@ -23,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from occsim.game.conflicts import foe_area, foe_lanes, own_lane_slots
 from occsim.game.ego import EgoLimits, EgoState
 from occsim.game.kernels.omega import omega_ok, safe_follow_gap
 from occsim.road.lane_graph import LaneGraph
@@ -147,13 +155,7 @@ class SafeSetTable:
         rho = float(np.hypot(hl, hw))
         grow = r_trans + 2 * rho * np.sin(dtheta[:, None] / 2) + margin   # (n_s, n_l)
         lc = grid.l_centres()
-        own_lanes: dict[str, int] = {}
-        for i in range(grid.n_s):
-            for b in range(cross.n_band[i]):
-                if cross.own[i, b]:
-                    lid = cross.lane_ids[i, b]
-                    if not net.lane(lid).is_internal:
-                        own_lanes.setdefault(lid, b)
+        slots = own_lane_slots(net, cross)
         # candidate cells: centre inside an own band by at least half the ego width
         cand = np.zeros((grid.n_s, grid.n_l), dtype=bool)
         for b in range(MAX_BANDS):
@@ -167,19 +169,27 @@ class SafeSetTable:
         feet = shapely.buffer(shapely.polygons(corners), grow[ii, jj], join_style="mitre")
         valid = np.zeros((grid.n_s, grid.n_l), dtype=np.uint8)
         slot = np.full((grid.n_s, grid.n_l), -1, dtype=np.int8)
-        junctions = [shapely.Polygon(p) for p in net.junction_shapes.values()]
         clear = np.ones(len(ii), dtype=bool)
-        if junctions:
-            clear = ~shapely.intersects(feet, unary_union(junctions))
+        foes = [foe_area(net.lane(lid)) for lid in foe_lanes(net, slots)]
+        if foes:
+            hit_feet, _ = shapely.STRtree(foes).query(feet, predicate="intersects")
+            clear[hit_feet] = False
         s_lo = grid.s0 + ii * grid.ds
-        for lid, b in own_lanes.items():
-            poly = lane_polygon(net.lane(lid))
-            shapely.prepare(poly)
-            # a follower entering the lane at its top speed must be able to stop behind the
-            # ego (the follower rule binds only once it is in the lane, one tick late at worst)
-            rear = s_lo - hl - grow[ii, jj]
-            ok = shapely.within(feet, poly) & clear & (rear >= lane_start_s(net, route, lid)
-                                                        + entry_distance(net, lid, odd, follower_delay))
+        # a follower entering the lane under the ego's rear at its top speed must be able to
+        # stop behind the ego (the follower rule binds only once it is in that lane, one tick
+        # late at worst)
+        rear = s_lo - hl - grow[ii, jj]
+        for b in sorted(set(slots.values())):
+            lanes = [lid for lid, q in slots.items() if q == b]
+            area = unary_union([lane_polygon(net.lane(lid)) for lid in lanes] + own_junctions(net, lanes))
+            shapely.prepare(area)
+            spans = [(lane_start_s(net, route, lid), net.lane(lid)) for lid in lanes]
+            entry_ok = np.zeros(len(ii), dtype=bool)
+            for start, lane in spans:
+                under = (rear >= start) & (rear < start + lane.length)
+                need = start + entry_distance(net, lane.id, odd, follower_delay)
+                entry_ok |= under & (rear >= need)
+            ok = shapely.within(feet, area) & clear & entry_ok
             valid[ii[ok], jj[ok]] = 1
             slot[ii[ok], jj[ok]] = b
         run_end = np.zeros((grid.n_s, grid.n_l))
@@ -193,6 +203,24 @@ class SafeSetTable:
         for a in (valid, run_end, slot):
             a.setflags(write=False)
         return SafeSetTable(valid=valid, run_end=run_end, slot=slot, margin=margin)
+
+
+def own_junctions(net: RoadNetwork, lanes: list[str]) -> list:
+    """The junction areas that own internal lanes run through, as shapely polygons: road
+    surface the ego may stand on (clear of foe lanes), which also closes the wedges that flat
+    lane caps leave where a straight lane meets a curved internal one."""
+    import shapely
+
+    inside = [net.lane(lid) for lid in lanes if net.lane(lid).is_internal]
+    if not inside:
+        return []
+    lines = shapely.linestrings([np.asarray(ln.centre.xy) for ln in inside])
+    out = []
+    for shape in net.junction_shapes.values():
+        poly = shapely.Polygon(shape)
+        if poly.is_valid and bool(np.any(shapely.intersects(poly, lines))):
+            out.append(poly)
+    return out
 
 
 def lane_start_s(net: RoadNetwork, route: Route, lane_id: str) -> float:
@@ -221,10 +249,15 @@ def inv_safe_state(ego: EgoState, observed, ctx) -> bool:
 
 
 def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> bool:
-    """Slow shapely version of Ω, without table inflation: footprint (and its stopping path)
-    inside one own non-internal lane polygon, clear of junctions, safe gap to leaders."""
+    """Slow shapely version of Ω, without table inflation, written from the definition: the
+    own lanes from the route (slot 0) and their left neighbours (slots 1, ...), the foe lanes
+    from the network's connections, and the footprint along the stopping path inside one
+    slot's lanes and clear of every foe area; entry distance behind the rear; safe gap to
+    leaders."""
     import shapely
+    from shapely.ops import unary_union
 
+    from occsim.game.conflicts import foe_area
     from occsim.game.occupancy import footprint_polygon, lane_polygon
 
     net, route, lim = ctx.net, ctx.route, ctx.limits
@@ -232,20 +265,37 @@ def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> 
         return False
     stop = ego.s + ego.v_lon ** 2 / (-2 * lim.a_lon_min)
     feet = [footprint_polygon(route, s, ego.l, 0.0, lim) for s in np.linspace(ego.s, stop, n_path)]
-    juncs = [shapely.Polygon(p) for p in net.junction_shapes.values()]
-    lane = None
-    for lid in ctx.own_lane_ids:
-        poly = lane_polygon(net.lane(lid))
-        if all(poly.contains(f) for f in feet):
-            lane = lid
+    own: dict[str, int] = {}
+    for rid in route.lane_ids:
+        lane, q = net.lane(rid), 0
+        while True:
+            own.setdefault(lane.id, q)
+            if lane.left_neighbour is None:
+                break
+            lane, q = net.lane(lane.left_neighbour), q + 1
+    foes = [lid for lid, ln in net.lanes.items()
+            if lid not in own and not (ln.predecessors and set(ln.predecessors) <= set(own))]
+    slot = None
+    for q in sorted(set(own.values())):
+        lanes = [lid for lid, b in own.items() if b == q]
+        area = unary_union([lane_polygon(net.lane(lid)) for lid in lanes]
+                           + [shapely.Polygon(p) for p in net.junction_shapes.values()
+                              if shapely.Polygon(p).intersects(unary_union([lane_polygon(net.lane(x)) for x in lanes if net.lane(x).is_internal]))])
+        if all(area.contains(f) for f in feet):
+            slot = q
             break
-    if lane is None or any(j.intersects(f) for j in juncs for f in feet):
+    if slot is None:
         return False
-    if ego.s - lim.length / 2 < lane_start_s(net, route, lane) + entry_distance(
-            net, lane, ctx.odd, ctx.danger.follower_delay):
+    foe_union = unary_union([foe_area(net.lane(lid)) for lid in foes]) if foes else None
+    if foe_union is not None and any(foe_union.intersects(f) for f in feet):
         return False
-    slot = ctx.slot_of_lane(lane)
-    for q, (s_o, ok) in enumerate(ctx.observed_route_s(observed, ego.t)):
+    rear = ego.s - lim.length / 2
+    under = [lid for lid, b in own.items() if b == slot
+             and lane_start_s(net, route, lid) <= rear < lane_start_s(net, route, lid) + net.lane(lid).length]
+    if not under or all(rear < lane_start_s(net, route, lid) + entry_distance(net, lid, ctx.odd, ctx.danger.follower_delay)
+                        for lid in under):
+        return False
+    for q, (s_o, ok) in enumerate(ctx.observed_route_s(observed, ego.t) if observed is not None else ()):
         k = int(observed.lane[q])
         if not ok or k < 0 or ctx.lane_slot[k] != slot:
             continue

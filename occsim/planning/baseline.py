@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from occsim.game.safe_set import inv_safe_state
 from occsim.game.ego import EgoState
 from occsim.hidden.shadows import ShadowArrays
 from occsim.planning import _frs_kernels as K
@@ -100,19 +101,16 @@ class BaselinePlanner(ModeMachinePlanner):
         return ok, st.s + st.v_lon * t_stop / 2
 
     def _fail_safe(self, frs: FrsOccupancy, st: EgoState, tick: int) -> bool:
-        """Full braking in the ego's own lane from ``st`` stays clear of the FRS and stops
-        outside any junction."""
+        """Full braking in the ego's own lane from ``st`` stays clear of the FRS and comes to
+        rest where Ω's lanes allow (clear of every foe lane: possibly inside a junction, short
+        of its first conflicting lane)."""
         ctx = self.ctx
         if not own_lane_centred(ctx, st):
             return False
         ok, s_stop = self._braking_clear(frs, st, tick)
         if not ok:
             return False
-        for edge_s in (s_stop - ctx.limits.length / 2, s_stop, s_stop + ctx.limits.length / 2):
-            lane_id, _ = ctx.route.lane_at(edge_s)
-            if ctx.net.lane(lane_id).is_internal:
-                return False
-        return True
+        return inv_safe_state(EgoState(s=s_stop, l=st.l, v_lon=0.0, v_lat=0.0, t=st.t), None, ctx.game)
 
     def verify(self, obs: Observation, nxt: EgoState) -> bool:
         """The next tick and full braking from it stay clear of the latest FRS."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import bisect
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -36,6 +37,7 @@ class PlanningContext:
         statics: static occluders.  terrain: road surface (None when flat).
         samples: lane samples for predicted fields of view.  sample_lane: their graph index.
         sensor_height, sensor_range: [m].
+        sensor_offset: sensor mounting point forward of the footprint centre [m].
         limit_starts, limit_values: speed limit along the route path as steps [m], [m/s].
         l_lo, l_hi: (n,) drivable band of the footprint centre per route grid cell [m].
         grid_s0, grid_ds: route grid origin and step [m].
@@ -55,6 +57,7 @@ class PlanningContext:
     sample_lane: np.ndarray
     sensor_height: float
     sensor_range: float
+    sensor_offset: float
     limit_starts: np.ndarray
     limit_values: np.ndarray
     l_lo: np.ndarray
@@ -65,7 +68,8 @@ class PlanningContext:
     @staticmethod
     def build(net: RoadNetwork, route: Route, graph: LaneGraph, *, odd: ODD, limits: EgoLimits,
               horizon_steps: int, step_s: float, statics: Occluders, terrain: Terrain | None,
-              sensor_height: float, sensor_range: float, game: GameContext | None = None) -> "PlanningContext":
+              sensor_height: float, sensor_range: float, game: GameContext | None = None,
+              sensor_offset: float = 0.0) -> "PlanningContext":
         """``game`` may be passed in when a GameContext for the same network, route, lanes,
         ODD and limits was already built (it takes seconds; batches reuse it)."""
         game = game if game is not None else GameContext.build(net, route, graph, odd=odd, limits=limits)
@@ -79,6 +83,7 @@ class PlanningContext:
             net=net, route=route, graph=graph, game=game, odd=odd, limits=limits, lattice=lattice,
             actions=edge_actions(lattice, limits), statics=statics, terrain=terrain, samples=samples,
             sample_lane=sample_lane, sensor_height=sensor_height, sensor_range=sensor_range,
+            sensor_offset=sensor_offset,
             limit_starts=np.asarray(route.lane_start_s), limit_values=limit_values,
             l_lo=cross.road_lo + half_w, l_hi=cross.road_hi - half_w,
             grid_s0=float(game.grid.s0), grid_ds=float(game.grid.ds))
@@ -119,6 +124,10 @@ class PlanningContext:
         from now, with the observed vehicles at their predicted positions (``occluders``: those
         of ``predicted_occluders(tau, obstacles)`` when the caller has them already)."""
         x, y = self.route.path.point(s, l)
+        if self.sensor_offset:
+            # along the path's heading: a node's small heading deviation is not known here
+            h = float(self.route.path.heading(s))
+            x, y = x + self.sensor_offset * math.cos(h), y + self.sensor_offset * math.sin(h)
         z = float(self.route.path.elevation(s))
         sensor = Sensor(x=x, y=y, z=z, height=self.sensor_height, range=self.sensor_range)
         occ = occluders if occluders is not None else self.predicted_occluders(tau, obstacles)

@@ -136,6 +136,18 @@ class Polyline:
         shape = p.shape[:-1]
         return s.reshape(shape), l.reshape(shape)
 
+    def max_curvature(self) -> float:
+        """Largest curvature [1/m] at a vertex: the turning angle there over the mean length of
+        the two segments it joins (0 for a straight line or a single segment)."""
+        xy = self.xy
+        if len(xy) < 3:
+            return 0.0
+        d = np.diff(xy, axis=0)
+        ln = np.hypot(d[:, 0], d[:, 1])
+        hd = np.arctan2(d[:, 1], d[:, 0])
+        turn = np.abs(np.angle(np.exp(1j * np.diff(hd))))
+        return float((turn / (0.5 * (ln[:-1] + ln[1:]))).max())
+
     def resample(self, spacing: float, start: float = 0.0, stop: float | None = None) -> np.ndarray:
         """Arc lengths from ``start`` to ``stop`` (default: the end) every ``spacing`` [m]."""
         stop = self.length if stop is None else stop

@@ -22,7 +22,7 @@ _TOP = {"extends": _STR, "name": _STR, "variant": _STR, "network": _STR, "additi
         "odd": _TABLE, "planner": _TABLE, "parked": _LIST, "vehicle": _LIST, "pursuer": _LIST, "traffic": _TABLE}
 _EGO = {"route": _ROUTE, "start_s": _NUM, "start_speed_mps": _NUM, "goal_s": _NUM,
         "length_m": _NUM, "width_m": _NUM}
-_SENSOR = {"range_m": _NUM, "height_m": _NUM, "sample_spacing_m": _NUM}
+_SENSOR = {"range_m": _NUM, "height_m": _NUM, "sample_spacing_m": _NUM, "offset_m": _NUM}
 _ODD = {"a_max": _NUM, "d_max": _NUM, "v_tol": _NUM, "l_min": _NUM, "h_min": _NUM}
 _PLANNER = {"horizon_steps": _INT, "step_s": _NUM}
 _PARKED = {"lane": _STR, "pos_m": _NUM, "length_m": _NUM, "width_m": _NUM}

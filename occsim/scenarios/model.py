@@ -47,11 +47,14 @@ class SensorSpec:
         range_m: sensor range [m].
         height_m: sensor height above the road [m].
         sample_spacing_m: spacing of the lane sample points used for visibility [m].
+        offset_m: how far forward of the ego's footprint centre the sensor sits [m] (0: the
+            centre; half the ego's length: the front bumper).
     """
 
     range_m: float = 100.0
     height_m: float = 1.6
     sample_spacing_m: float = 0.5
+    offset_m: float = 0.0
 
 
 @dataclass(frozen=True)

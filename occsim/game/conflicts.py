@@ -44,19 +44,52 @@ def foe_lanes(net: RoadNetwork, own: dict[str, int] | set[str]) -> list[str]:
     return out
 
 
-def foe_bulge(lane: Lane, design_length: float = DESIGN_LENGTH_M) -> float:
-    """How far [m] the corners of a vehicle body (``design_length`` long, no wider than the
-    lane) reach beyond the lane edge on the lane's tightest curve: a rectangle of half length
-    a centred on an arc of radius R reaches sqrt((R + w)^2 + a^2) - (R + w) <= a^2 / (2 R) past
-    the arc at offset w, so a^2 * curvature / 2 (0 on a straight lane)."""
+def vertex_bulges(lane: Lane, design_length: float = DESIGN_LENGTH_M) -> np.ndarray:
+    """(N,) how far [m] the corners of a vehicle body (``design_length`` long, no wider than the
+    lane) reach beyond the lane edge because of the turn at each centreline vertex: a rectangle
+    of half length a centred on an arc of radius R reaches sqrt((R + w)^2 + a^2) - (R + w) <=
+    a^2 / (2 R) past the arc at offset w, so a^2 * curvature / 2, with the vertex's curvature
+    (turning angle over the mean length of its two segments; 0 at the two ends)."""
+    xy = np.asarray(lane.centre.xy)
+    out = np.zeros(len(xy))
+    if len(xy) < 3:
+        return out
+    d = np.diff(xy, axis=0)
+    ln = np.hypot(d[:, 0], d[:, 1])
+    hd = np.arctan2(d[:, 1], d[:, 0])
+    turn = np.abs(np.angle(np.exp(1j * np.diff(hd))))
     a = 0.5 * design_length
-    return 0.5 * a * a * lane.centre.max_curvature()
+    out[1:-1] = 0.5 * a * a * turn / (0.5 * (ln[:-1] + ln[1:]))
+    return out
 
 
-def foe_area(lane: Lane, design_length: float = DESIGN_LENGTH_M):
-    """The area a vehicle on the lane can cover: its centreline buffered by half its width plus
-    the bulge (flat caps, round joins), as a shapely polygon."""
-    from shapely.geometry import LineString
+def foe_area(lane: Lane, design_length: float = DESIGN_LENGTH_M, spacing: float = 0.5):
+    """The area a vehicle on the lane can cover (a shapely polygon): the centreline buffered by
+    half the lane width, widened near each turning vertex by its bulge (``vertex_bulges``)
+    wherever a body centred within half the design length of the vertex (along the lane) could
+    be turning there; flat at the lane's two ends, round at its joints."""
+    import shapely
+    from shapely.ops import unary_union
 
-    return LineString(np.asarray(lane.centre.xy)).buffer(lane.width / 2 + foe_bulge(lane, design_length),
-                                                         cap_style="flat", join_style="round")
+    line = lane.centre
+    bulge = vertex_bulges(lane, design_length)
+    if not bulge.any():
+        return shapely.LineString(np.asarray(line.xy)).buffer(lane.width / 2, cap_style="flat", join_style="round")
+    s_v = np.asarray(line.s)
+    s = np.unique(np.concatenate([s_v, np.arange(0.0, line.length, spacing), [line.length]]))
+    xy = line.position(s)
+    reach = 0.5 * design_length
+    # a piece [s_i, s_i+1] is within `reach` of vertex k when the gap between them is
+    radius = np.empty(len(s) - 1)
+    pieces = []
+    for i in range(len(s) - 1):
+        near = (s_v >= s[i] - reach) & (s_v <= s[i + 1] + reach)
+        radius[i] = lane.width / 2 + float(bulge[near].max(initial=0.0))
+        pieces.append(shapely.LineString(xy[i:i + 2]).buffer(radius[i], cap_style="flat"))
+    # the outer wedge at every turning vertex (a round join, not a whole disc, so that nothing
+    # reaches past the lane's flat ends)
+    for i in np.nonzero(np.isin(s, s_v[1:-1]))[0]:
+        if 0 < i < len(s) - 1:
+            r = max(radius[i - 1], radius[i])
+            pieces.append(shapely.LineString(xy[i - 1:i + 2]).buffer(r, cap_style="flat", join_style="round"))
+    return unary_union(pieces)

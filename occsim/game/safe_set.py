@@ -15,7 +15,7 @@ A foe lane is any lane of the network (internal lanes included) that is not one 
 own lanes and does not leave one of them (those carry the ego's followers and leaders, whom the
 follower rule and the leader gap cover): crossing, merging and oncoming lanes. Its area is the
 centreline buffered by half its width plus the outward bulge of a vehicle body on its curves
-(``foe_bulge``). So the ego may stand inside a junction short of the first foe lane (the creep
+(``conflicts.vertex_bulges``). So the ego may stand inside a junction short of the first foe lane (the creep
 stop line of production stacks); stopping on the opposite lane is still not in Ω.
 
 Tabulated per route grid cell (ψ = 0): ``valid`` (every pose of the cell, footprint grown by

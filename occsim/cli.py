@@ -13,16 +13,18 @@ from occsim.errors import OccsimInputError
 def _cmd_run(args: argparse.Namespace) -> int:
     from occsim.episode.loop import run_episode
     from occsim.batch.outputs import write_summary, write_trace
-    from occsim.planning.registry import parse_kind
+    from occsim.planning.registry import parse_planner
     from occsim.scenarios.loader import load_scenario
 
+    backend, gui = _backend_options(args)
     scenario = load_scenario(args.scenario, args.set or ())
-    kind = parse_kind(args.planner)
-    out = Path(args.out) if args.out else Path("runs") / f"{scenario.name}_{kind.value}_s{args.seed}"
+    kind = parse_planner(args.planner)
+    label = "".join(c if c.isalnum() or c in "_-" else "_" for c in kind)
+    out = Path(args.out) if args.out else Path("runs") / f"{scenario.name}_{label}_s{args.seed}"
     fcd = out / "fcd.xml" if args.fcd else None
     if fcd:
         out.mkdir(parents=True, exist_ok=True)
-    result = run_episode(scenario, kind, seed=args.seed, fcd_file=fcd)
+    result = run_episode(scenario, kind, seed=args.seed, fcd_file=fcd, backend=backend, gui=gui)
     write_trace(out / "trace.parquet", result.trace)
     write_summary(out / "summary.json", result.summary)
     s = result.summary
@@ -30,6 +32,37 @@ def _cmd_run(args: argparse.Namespace) -> int:
           f"{s['sim_time_s']:.1f} s, goal {'reached' if s['goal_reached'] else 'not reached'}, "
           f"{'COLLISION with ' + s['collision_with'] if s['collided'] else 'no collision'} -> {out}")
     return 0
+
+
+def _backend_options(args: argparse.Namespace):
+    """The SUMO backend and GUI options of ``occsim run`` (checked before anything runs)."""
+    from occsim.episode.loop import GuiOptions
+    from occsim.sim.gui import LAYERS
+    from occsim.sim.session import Backend, check_backend
+
+    gui_only = [flag for flag, given in (("--gui-layers", args.gui_layers is not None),
+                                         ("--gui-delay", args.gui_delay is not None),
+                                         ("--screenshot", args.screenshot is not None),
+                                         ("--screenshot-at", args.screenshot_at is not None)) if given]
+    if not args.gui:
+        if gui_only:
+            raise OccsimInputError(f"{gui_only[0]} needs --gui")
+        return (Backend.TRACI if args.traci else Backend.LIBSUMO), None
+    layers = tuple(dict.fromkeys(x for x in (args.gui_layers or ",".join(LAYERS)).split(",") if x and x != "none"))
+    unknown = [x for x in layers if x not in LAYERS]
+    if unknown:
+        raise OccsimInputError(f"--gui-layers: unknown layer {unknown[0]!r} (choose from {', '.join(LAYERS)}, or none)")
+    delay = 100.0 if args.gui_delay is None else args.gui_delay
+    if delay < 0:
+        raise OccsimInputError(f"--gui-delay must be >= 0, got {delay}")
+    shot_t = 4.0 if args.screenshot_at is None else args.screenshot_at
+    if shot_t < 0:
+        raise OccsimInputError(f"--screenshot-at must be >= 0, got {shot_t}")
+    if args.screenshot is not None and not args.screenshot.lower().endswith(".png"):
+        raise OccsimInputError(f"--screenshot must name a .png file, got {args.screenshot!r}")
+    check_backend(Backend.GUI)
+    return Backend.GUI, GuiOptions(layers=layers, delay_ms=delay,
+                                   screenshot=Path(args.screenshot) if args.screenshot else None, screenshot_t=shot_t)
 
 
 def _cmd_nets(args: argparse.Namespace) -> int:
@@ -156,12 +189,26 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("run", help="run one episode; writes summary.json and trace.parquet")
     r.add_argument("scenario", help="built-in scenario name or path to a scenario TOML")
-    r.add_argument("--planner", default="naive", help="hybrid | baseline | naive (default: naive)")
+    r.add_argument("--planner", default="naive",
+                   help="hybrid | baseline | naive (default: naive), an entry point of the group occsim.planners, "
+                        "or package.module:ClassName")
     r.add_argument("--seed", type=int, default=0, help="SUMO seed (default 0)")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scenario key, e.g. --set pursuer.0.spawn_time_s=3.5 (repeatable)")
     r.add_argument("--out", help="output folder (default runs/<scenario>_<planner>_s<seed>)")
     r.add_argument("--fcd", action="store_true", help="also write SUMO's FCD XML (fcd.xml)")
+    backend = r.add_mutually_exclusive_group()
+    backend.add_argument("--traci", action="store_true", help="drive a headless sumo over TraCI instead of libsumo "
+                                                               "(same trace, slower)")
+    backend.add_argument("--gui", action="store_true", help="watch the episode in sumo-gui (over TraCI) with the "
+                                                             "field of view, hidden set and danger zone drawn in")
+    r.add_argument("--gui-layers", metavar="LAYERS",
+                   help="with --gui: comma-separated overlays of fov, hidden, danger (default all; 'none')")
+    r.add_argument("--gui-delay", type=float, metavar="MS", help="with --gui: delay per 0.1 s step [ms] "
+                                                                  "(default 100: real time)")
+    r.add_argument("--screenshot", metavar="FILE.png", help="with --gui: sumo-gui's own screenshot of the view")
+    r.add_argument("--screenshot-at", type=float, metavar="T", help="with --gui: time of the screenshot [s] "
+                                                                     "(default 4)")
     r.set_defaults(func=_cmd_run)
 
     n = sub.add_parser("nets", help="rebuild the built-in networks with netconvert (from a checkout's sumo_nets/)")

@@ -23,3 +23,14 @@ def code_digest() -> str:
         h.update(path.read_bytes())
         h.update(b"\0")
     return h.hexdigest()[:16]
+
+
+def run_code_digest(planner: str) -> str:
+    """The code digest a run of ``planner`` records: occsim's own, combined with the plug-in
+    module's source for a plugged-in planner (so its rows rerun when either changes)."""
+    from occsim.planning.registry import planner_digest
+
+    extra = planner_digest(planner)
+    if not extra:
+        return code_digest()
+    return hashlib.sha256(f"{code_digest()}+{extra}".encode()).hexdigest()[:16]

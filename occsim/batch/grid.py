@@ -40,6 +40,7 @@ from typing import Any
 
 from occsim.errors import OccsimInputError
 from occsim.planning.base import PlannerKind
+from occsim.planning.registry import planner_name
 from occsim.scenarios.loader import build_scenario, locate_scenario, resolve_raw
 from occsim.scenarios.validation import (Where, apply_override, check_keys, choice, flatten, planner_list,
                                          read_toml, string)
@@ -64,7 +65,8 @@ class RunSpec:
 
     Attributes:
         scenario: the scenario as named in the experiment (built-in name or path as written).
-        planner: planner kind.
+        planner: planner name (a built-in kind, an entry point or ``module:Class``; a
+            ``PlannerKind`` is stored as its value).
         seed: SUMO seed.
         overrides: (key, value) scenario overrides, sorted by key.
         scenario_path: what the worker loads: the built-in name or the absolute path.
@@ -76,7 +78,7 @@ class RunSpec:
     """
 
     scenario: str
-    planner: PlannerKind
+    planner: str
     seed: int
     overrides: tuple[tuple[str, Any], ...]
     scenario_path: str
@@ -86,10 +88,13 @@ class RunSpec:
     keep_scene: bool = False
     digest: str = ""
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "planner", planner_name(self.planner))
+
     @property
     def run_id(self) -> str:
         """Stable 16-hex-digit hash of (scenario, planner, seed, sorted overrides)."""
-        key = json.dumps([self.scenario, self.planner.value, self.seed, [list(kv) for kv in self.overrides]],
+        key = json.dumps([self.scenario, self.planner, self.seed, [list(kv) for kv in self.overrides]],
                          sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(key.encode()).hexdigest()[:16]
 

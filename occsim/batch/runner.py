@@ -25,7 +25,7 @@ from pathlib import Path
 import pandas as pd
 
 from occsim.errors import OccsimInputError
-from occsim.batch.code_version import code_digest
+from occsim.batch.code_version import run_code_digest
 from occsim.batch.grid import Experiment, RunSpec
 from occsim.batch.journal import Journal, read_journal
 from occsim.batch.outputs import atomic_write_bytes, write_trace
@@ -77,8 +77,8 @@ def missing_runs(experiment: Experiment, done: dict[str, dict], out_dir: Path, r
     changed since, or the row came from other occsim code), an error row (if retrying), or a
     kept trace or scene gone missing."""
     out = []
-    code = code_digest()
     for run in experiment.runs:
+        code = run_code_digest(run.planner)
         row = done.get(run.run_id)
         ok = row is not None and row.get("status") == STATUS_OK
         stale = row is not None and (row.get("scenario_digest") != run.digest or row.get("code_digest") != code)

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
-from occsim.batch.code_version import code_digest
+from occsim.batch.code_version import run_code_digest
 from occsim.batch.grid import RunSpec, load_scenario_values
 
 # libsumo holds one simulation per process: a Dask worker with several threads must still run
@@ -36,9 +36,9 @@ class RunOutcome:
 def parameter_row(spec: RunSpec) -> dict:
     """The columns that identify a run (before any summary field)."""
     row = {"run_id": spec.run_id, "status": "", "error": "", "scenario": spec.scenario,
-           "planner": spec.planner.value, "seed": spec.seed, "overrides": spec.overrides_text(),
+           "planner": spec.planner, "seed": spec.seed, "overrides": spec.overrides_text(),
            "scenario_name": spec.scenario_name, "variant": spec.variant, "scenario_digest": spec.digest,
-           "code_digest": code_digest()}
+           "code_digest": run_code_digest(spec.planner)}
     for key, value in spec.overrides:
         row[f"param.{key}"] = value
     return row

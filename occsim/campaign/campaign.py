@@ -84,9 +84,9 @@ def save_failures(table: pd.DataFrame, runs: dict[str, tuple[RunSpec, PursuerSam
     hits = table[(table["status"] == "ok") & (table["collided"] == True)]  # noqa: E712 (object column)
     for row in hits.itertuples(index=False):
         run, sample = runs[row.run_id]
-        note = (f"{run.planner.value} collided with {row.collision_with} at t = {row.first_collision_time_s:.1f} s "
+        note = (f"{run.planner} collided with {row.collision_with} at t = {row.first_collision_time_s:.1f} s "
                 f"(pursuer admissible: {row.pursuer_admissible})")
-        paths.append(write_replay(folder, sample, run.planner.value, note))
+        paths.append(write_replay(folder, sample, run.planner, note))
     prune(folder, paths)
     return paths
 
@@ -94,7 +94,7 @@ def save_failures(table: pd.DataFrame, runs: dict[str, tuple[RunSpec, PursuerSam
 def settings_json(config: CampaignConfig) -> bytes:
     """The effective settings (file < command line), for the record."""
     return json.dumps({"name": config.name, "episodes": config.episodes, "seed": config.seed,
-                       "planners": [p.value for p in config.planners], "source": str(config.source),
+                       "planners": list(config.planners), "source": str(config.source),
                        "scenarios": {label: asdict(space) for label, space in zip(config.labels, config.spaces)},
                        "falsify": asdict(config.falsify)}, indent=2, default=str).encode()
 
@@ -114,7 +114,7 @@ def run_campaign(config: CampaignConfig, out_dir: Path, runner, *, progress: boo
     batch = run_batch(experiment, out_dir, runner, progress=progress, fresh=fresh)
     table = with_samples(batch.table, runs)
     write_runs_table(out_dir / CAMPAIGN_TABLE, table)
-    summary = summarise_campaign(table, config.labels, [p.value for p in config.planners])
+    summary = summarise_campaign(table, config.labels, list(config.planners))
     markdown = campaign_markdown(summary)
     atomic_write_bytes(out_dir / SUMMARY_CSV, summary.to_csv(index=False).encode())
     atomic_write_bytes(out_dir / SUMMARY_MD, markdown.encode())
@@ -162,16 +162,17 @@ def report_lines(result: CampaignResult, search) -> list[str]:
 
 def _search_failures(search) -> pd.DataFrame:
     """Search candidates a safe planner collided in (every search pursuer is admissible)."""
-    from occsim.campaign.report import SAFE_PLANNERS
+    from occsim.campaign.report import safe_planner_mask
 
     table = search.table
     if not len(table):
         return table
-    return table[(table["collided"] == True) & table["planner"].isin(SAFE_PLANNERS)]  # noqa: E712
+    return table[(table["collided"] == True) & safe_planner_mask(table)]  # noqa: E712
 
 
 def safe_planner_collided(result: CampaignResult, search) -> bool:
-    """Whether hybrid or baseline collided in an admissible episode (campaign or search)."""
+    """Whether a planner that claims safety (hybrid, baseline, a plug-in with ``claims_safe``)
+    collided in an admissible episode (campaign or search)."""
     from occsim.campaign.report import safety_failures
 
     return len(safety_failures(result.table)) > 0 or (search is not None and len(_search_failures(search)) > 0)

@@ -40,6 +40,7 @@ from occsim.errors import OccsimInputError
 from occsim.batch.grid import load_scenario_values
 from occsim.campaign.space import ALL_BEHAVIOURS, LaneOption, SampleSpace
 from occsim.planning.base import PlannerKind
+from occsim.planning.registry import parse_planner
 from occsim.scenarios.loader import locate_scenario
 from occsim.scenarios.model import Behaviour
 from occsim.scenarios.validation import (Where, check_keys, choice_list, flatten, integer, interval, number,
@@ -79,7 +80,7 @@ class CampaignConfig:
         name: campaign name.
         description: free text.
         episodes: samples per scenario (every planner runs each) [-].
-        planners: planner kinds, in table order.
+        planners: planner names, in table order.
         seed: campaign seed (all samples and SUMO seeds derive from it).
         labels: the scenarios as named in the file or on the command line, in order.
         spaces: the sampling space of each label.
@@ -90,7 +91,7 @@ class CampaignConfig:
     name: str
     description: str
     episodes: int
-    planners: tuple[PlannerKind, ...]
+    planners: tuple[str, ...]
     seed: int
     labels: tuple[str, ...]
     spaces: tuple[SampleSpace, ...]
@@ -210,7 +211,7 @@ def default_space(spec: str, label: str) -> SampleSpace:
 
 
 def select(config: CampaignConfig, names: list[str] | None, *, episodes: int | None = None,
-           planners: tuple[PlannerKind, ...] | None = None, seed: int | None = None,
+           planners: tuple[str, ...] | None = None, seed: int | None = None,
            falsify_iterations: int | None = None) -> CampaignConfig:
     """The campaign restricted to ``names`` (labels of the file, or any built-in or path) with
     command-line settings layered over the file's."""
@@ -233,5 +234,5 @@ def select(config: CampaignConfig, names: list[str] | None, *, episodes: int | N
     falsify = config.falsify if falsify_iterations is None else replace(config.falsify, iterations=falsify_iterations)
     return replace(config, labels=tuple(labels), spaces=tuple(spaces),
                    episodes=config.episodes if episodes is None else episodes,
-                   planners=config.planners if planners is None else planners,
+                   planners=config.planners if planners is None else tuple(parse_planner(p) for p in planners),
                    seed=config.seed if seed is None else seed, falsify=falsify)

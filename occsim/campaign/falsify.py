@@ -173,7 +173,7 @@ def run_search(config: CampaignConfig, labels: dict, out_dir: Path, runner, *, p
         batch: dict[str, tuple[tuple, Candidate, RunSpec]] = {}
         for label, planner in active:
             space = config.space(label)
-            rng = _rng(config.seed, label, planner.value, k)
+            rng = _rng(config.seed, label, planner, k)
             for cand in propose(space, states[(label, planner)], rng, settings.population, label, k):
                 run = run_spec(label, space, cand.sample, planner, labels[label])
                 batch.setdefault(run.run_id, ((label, planner), cand, run))
@@ -192,10 +192,10 @@ def run_search(config: CampaignConfig, labels: dict, out_dir: Path, runner, *, p
             replay = ""
             if row.get("status") == "ok" and row.get("collided"):
                 # every collision of the search is kept, not only the best candidate's
-                note = (f"falsification search: {pair[1].value} collided with {row.get('collision_with')} at "
+                note = (f"falsification search: {pair[1]} collided with {row.get('collision_with')} at "
                         f"t = {row.get('first_collision_time_s'):.1f} s")
-                replay = str(write_replay(folder / FAILURES, cand.sample, pair[1].value, note))
-            records.append({"scenario": pair[0], "planner": pair[1].value, "iteration": k, "score_m": value,
+                replay = str(write_replay(folder / FAILURES, cand.sample, pair[1], note))
+            records.append({"scenario": pair[0], "planner": pair[1], "iteration": k, "score_m": value,
                             "run_id": run_id, "status": row.get("status"), "collided": row.get("collided"),
                             "collision_with": row.get("collision_with"), **cand.sample.columns(),
                             "seed": cand.sample.seed, "replay_file": replay})
@@ -214,15 +214,15 @@ def _write(folder: Path, config: CampaignConfig, pairs, best, records) -> Search
     rows, files = [], []
     for label, planner in pairs:
         if (label, planner) not in best:
-            rows.append({"scenario": label, "planner": planner.value, "closest_m": float("nan")})
+            rows.append({"scenario": label, "planner": planner, "closest_m": float("nan")})
             continue
         value, cand = best[(label, planner)]
-        note = (f"falsification search: closest approach {value:.3f} m for {planner.value} "
+        note = (f"falsification search: closest approach {value:.3f} m for {planner} "
                 f"(iteration {cand.iteration})")
-        path = write_replay(folder / BEST, cand.sample, planner.value, note)
+        path = write_replay(folder / BEST, cand.sample, planner, note)
         files.append(path)
         s = cand.sample
-        rows.append({"scenario": label, "planner": planner.value, "closest_m": value, "contact": value == 0.0,
+        rows.append({"scenario": label, "planner": planner, "closest_m": value, "contact": value == 0.0,
                      "iteration": cand.iteration, "lane": s.lane, "route": " ".join(s.route),
                      "behaviour": s.behaviour.value, "spawn_time_s": s.spawn_time_s, "pos_frac": s.pos_frac,
                      "speed_frac": s.speed_frac, "trigger_s": s.trigger_s, "seed": s.seed, "file": str(path)})

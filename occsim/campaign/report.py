@@ -10,7 +10,16 @@ import pandas as pd
 
 from occsim.reporting.report import to_markdown, wilson_interval
 
-SAFE_PLANNERS = ("hybrid", "baseline")  # the planners that must never collide (docs/DESIGN.md §6.4)
+SAFE_PLANNERS = ("hybrid", "baseline")  # the built-ins that must never collide (docs/DESIGN.md §6.4)
+
+
+def safe_planner_mask(table: pd.DataFrame) -> np.ndarray:
+    """Rows of a planner that claims safety: the built-in hybrid and baseline, and any
+    plug-in whose class says ``claims_safe = True``."""
+    from occsim.planning.registry import claims_safe
+
+    verdict = {p: claims_safe(p) for p in table["planner"].unique()}
+    return np.array([verdict[p] for p in table["planner"]], dtype=bool)
 
 
 def _flag(series: pd.Series) -> np.ndarray:
@@ -33,11 +42,11 @@ def ok_rows(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def safety_failures(table: pd.DataFrame) -> pd.DataFrame:
-    """Admissible episodes in which a safe planner (hybrid, baseline) collided: bugs."""
+    """Admissible episodes in which a planner that claims safety collided: bugs."""
     ok = ok_rows(table)
     if not len(ok):
         return ok
-    bad = _flag(ok["collided"]) & admissible_mask(ok) & ok["planner"].isin(SAFE_PLANNERS).to_numpy()
+    bad = _flag(ok["collided"]) & admissible_mask(ok) & safe_planner_mask(ok)
     return ok[bad]
 
 

@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from occsim.episode.metrics import summarise
+from occsim.episode.overlays import Overlays
 from occsim.episode.scene import SCENE_COLUMNS, scene_records
 from occsim.episode.sensing import ObservationTracker, SensorFrame, pursuer_mask, sense
 from occsim.episode.setup import EpisodeContext
@@ -20,12 +21,13 @@ from occsim.game.ego import EgoState
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.base import Decision, Observation, Planner, PlannerKind
 from occsim.planning.context import PlanningContext
-from occsim.planning.registry import make_planner
+from occsim.planning.registry import make_planner, planner_name
 from occsim.road.footprint import gaps, overlaps, rectangle_corners
 from occsim.road.route import Route, build_route
 from occsim.scenarios.model import Scenario
 from occsim.scenarios.network_check import cached_network
 from occsim.sim.harness import EgoCommand, Harness
+from occsim.sim.session import Backend
 from occsim.sim.snapshot import Snapshot, VehicleKind
 from occsim.sim.spawning import placed_admissible, spawn_from_hidden_set
 
@@ -103,14 +105,35 @@ def overtook(route: Route, first: Snapshot, last: Snapshot, start_s: float, end_
 Observer = Callable[[Observation, PlanningContext], None]
 
 
+@dataclass(frozen=True)
+class GuiOptions:
+    """What the GUI backend shows.
+
+    Attributes:
+        layers: overlay layers drawn each tick (of ``sim.gui.LAYERS``: fov, hidden, danger).
+        delay_ms: sumo-gui's delay per 0.1 s step [ms] (100: real time).
+        screenshot: file sumo-gui writes its view to (PNG), or None.
+        screenshot_t: episode time of the screenshot [s].
+    """
+
+    layers: tuple[str, ...] = ("fov", "hidden", "danger")
+    delay_ms: float = 100.0
+    screenshot: Path | None = None
+    screenshot_t: float = 4.0
+
+
 class _Episode:
     """The running state of one episode between ticks: the last snapshot and sensor frame,
     the ego's state, the tracked hidden set, and what is logged."""
 
     def __init__(self, ctx: EpisodeContext, harness: Harness, planner: Planner, record_scene: bool,
-                 observer: Observer | None):
+                 observer: Observer | None, gui: GuiOptions | None = None):
         self.ctx, self.h, self.planner = ctx, harness, planner
         self.record_scene, self.observer = record_scene, observer
+        view = harness.gui_view(gui.layers) if gui is not None else None
+        self.overlays = Overlays(view, ctx.sensing, ctx.planning.game) if view is not None else None
+        self.gui = gui
+        self.shot_taken = False
         sc = ctx.scenario
         self.state = EgoState(s=sc.ego.start_s, l=0.0, v_lon=sc.ego.start_speed_mps)
         self.snap = self.first_snap = harness.snapshot()
@@ -150,11 +173,22 @@ class _Episode:
                           visibility=self.frame.visibility)
         if self.observer is not None:
             self.observer(obs, self.ctx.planning)
+        if self.overlays is not None:
+            self._draw(obs)
         t0 = time.perf_counter()
         decision = self.planner.tick(obs, self.h.dt)
         plan_ms = (time.perf_counter() - t0) * 1e3
         self.mode = decision.mode.value
         return decision, plan_ms
+
+    def _draw(self, obs: Observation) -> None:
+        """The overlays of this tick, and the screenshot when its time has come (sumo-gui
+        writes it when it renders the next step, so it shows this tick's overlays)."""
+        self.overlays.draw(obs, self.snap)
+        gui = self.gui
+        if gui.screenshot is not None and not self.shot_taken and obs.t >= gui.screenshot_t - 1e-9:
+            self.overlays.view.screenshot(gui.screenshot)
+            self.shot_taken = True
 
     def _record(self, decision: Decision | None, plan_ms: float) -> None:
         """The trace row of this tick: the state at t and the decision taken at t."""
@@ -200,10 +234,10 @@ class _Episode:
         else:
             self.hidden = self.hidden.step(dt, self.frame.cleared)
 
-    def summary(self, planner_kind: PlannerKind, seed: int, trace: pd.DataFrame) -> dict:
+    def summary(self, planner: str, seed: int, trace: pd.DataFrame) -> dict:
         ctx, sc, state = self.ctx, self.ctx.scenario, self.state
         route, net, limits = ctx.route, ctx.net, ctx.limits
-        summary = {"scenario": sc.name, "variant": sc.variant, "planner": planner_kind.value, "seed": int(seed)}
+        summary = {"scenario": sc.name, "variant": sc.variant, "planner": planner, "seed": int(seed)}
         lane_half_free = (net.lane(route.lane_at(state.s)[0]).width - limits.width) / 2
         summary.update(summarise(trace, start_s=sc.ego.start_s, goal_s=sc.ego.goal_s,
                                  junction_s=first_junction_s(route, net), crest_s=crest_s(route),
@@ -218,21 +252,30 @@ class _Episode:
         return summary
 
 
-def run_episode(scenario: Scenario, planner_kind: PlannerKind, seed: int = 0,
+def run_episode(scenario: Scenario, planner_kind: str | PlannerKind, seed: int = 0,
                 fcd_file: Path | None = None, record_scene: bool = False,
-                observer: Observer | None = None) -> EpisodeResult:
+                observer: Observer | None = None, backend: Backend = Backend.LIBSUMO,
+                gui: GuiOptions | None = None) -> EpisodeResult:
     """Run one episode. ``observer``, if given, sees what the planner sees at every planning
-    tick (for figures that need the hidden set or the game, which the trace does not keep)."""
+    tick (for figures that need the hidden set or the game, which the trace does not keep).
+    ``planner_kind`` is a planner name: a built-in kind, an entry point of ``occsim.planners``
+    or ``package.module:ClassName`` (``planning.registry``). ``backend`` chooses libsumo or
+    TraCI (headless sumo, or sumo-gui with the overlays and screenshot of ``gui``); the
+    trace is the same on each (timing columns aside)."""
+    planner = planner_name(planner_kind)
     wall0 = time.perf_counter()
     net = cached_network(scenario.net_file)
     route = build_route(net, scenario.ego.route)
     sumo_args = ("--fcd-output", str(fcd_file)) if fcd_file else ()
-    with Harness(scenario, net, route, seed=seed, sumo_args=sumo_args) as h:
+    backend = Backend(backend)
+    gui = (gui or GuiOptions()) if backend is Backend.GUI else None
+    with Harness(scenario, net, route, seed=seed, sumo_args=sumo_args, backend=backend,
+                 gui_delay_ms=gui.delay_ms if gui else 100.0) as h:
         ctx = EpisodeContext.build(scenario, net, route, h.static_polygons())
-        episode = _Episode(ctx, h, make_planner(planner_kind, ctx.planning), record_scene, observer)
+        episode = _Episode(ctx, h, make_planner(planner, ctx.planning), record_scene, observer, gui)
         episode.run()
     trace = trace_frame(episode.rows)
-    summary = episode.summary(planner_kind, seed, trace)
+    summary = episode.summary(planner, seed, trace)
     summary["wall_s"] = time.perf_counter() - wall0
     scene = pd.DataFrame.from_records(episode.scene_rows, columns=SCENE_COLUMNS) if record_scene else None
     return EpisodeResult(summary=summary, trace=trace, scene=scene)

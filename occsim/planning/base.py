@@ -104,9 +104,26 @@ def integrate(state: EgoState, a_lon: float, a_lat: float, dt: float, v_cap: flo
 
 
 class Planner(abc.ABC):
-    """A planner is stepped every simulation tick (0.1 s) and replans on its own schedule."""
+    """What occsim drives the ego with; built-in and plugged-in planners alike.
 
-    kind: PlannerKind
+    The episode builds one planner per episode as ``cls(context)`` with the episode's
+    ``planning.context.PlanningContext`` (road, route, lanes of interest, the game's tables,
+    the ego's ``limits``, the lattice) and then calls ``tick`` every simulation tick (0.1 s):
+    ``obs`` is everything the ego knows at that tick (:class:`Observation`), and the returned
+    :class:`Decision` says where the ego is one tick later. The harness moves the ego exactly
+    there, so ``next_state`` must follow the ego's limits (``integrate`` does a correct step).
+    A planner replans on its own schedule; it should count work in expansions or checks, not
+    wall time, so that a run gives the same trace on any machine.
+
+    ``claims_safe = True`` declares that the planner never collides with an admissible
+    pursuer: the adversarial campaign then holds it to that (exit 1 when it does,
+    docs/DESIGN.md §6.4). Plug-ins are named ``package.module:ClassName`` or registered as an
+    entry point in the group ``occsim.planners`` (``planning.registry``).
+    """
+
+    kind: PlannerKind | None = None
+    #: whether the campaign's safety verdict applies to this planner
+    claims_safe: bool = False
 
     def __init__(self, limits: EgoLimits):
         self.limits = limits

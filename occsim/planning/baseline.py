@@ -82,6 +82,7 @@ def own_lane_centred(ctx: PlanningContext, st: EgoState) -> bool:
 
 class BaselinePlanner(ModeMachinePlanner):
     kind = PlannerKind.BASELINE
+    claims_safe = True  # FRS avoidance verifies every executed tick (docs/DESIGN.md §1.11)
 
     def __init__(self, ctx: PlanningContext, max_expansions: int = 1500, max_checks: int = 600):
         super().__init__(ctx)

@@ -35,6 +35,7 @@ class _NodeSets:
 
 class HybridPlanner(ModeMachinePlanner):
     kind = PlannerKind.HYBRID
+    claims_safe = True  # Theorem 1 verifies every executed tick (docs/DESIGN.md §1.8)
 
     def __init__(self, ctx: PlanningContext, max_expansions: int = 2000, max_checks: int = 100):
         super().__init__(ctx)

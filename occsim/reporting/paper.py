@@ -50,7 +50,7 @@ def animate_run(experiment: Experiment, out_dir: Path, run_id: str, path: Path) 
     trace = pd.read_parquet(trace_path(out_dir, run_id))
     scene = pd.read_parquet(scene_path(out_dir, run_id))
     return animate(trace, scene, cached_network(sc.net_file), path, building_polygons(sc.additional_files),
-                   title=f"{spec.scenario} / {spec.planner.value}", ego_size=(sc.ego.length_m, sc.ego.width_m),
+                   title=f"{spec.scenario} / {spec.planner}", ego_size=(sc.ego.length_m, sc.ego.width_m),
                    sensor_range_m=sc.sensor.range_m)
 
 
@@ -60,7 +60,7 @@ def animations(experiment: Experiment, runs: pd.DataFrame, out_dir: Path) -> lis
     paths = []
     ok = runs[runs["status"] == "ok"].set_index("run_id")
     for scenario in experiment.animate:
-        kept = {r.planner.value: r.run_id for r in experiment.runs
+        kept = {r.planner: r.run_id for r in experiment.runs
                 if r.scenario == scenario and r.keep_scene and r.run_id in ok.index
                 and scene_path(out_dir, r.run_id).exists()}
         chosen = [p for p in ("hybrid", "baseline") if p in kept] or [p for p in ("naive",) if p in kept]
@@ -84,7 +84,7 @@ def snapshots(experiment: Experiment, out_dir: Path) -> list[Path]:
 
     paths = []
     for scenario, planner, times in SNAPSHOTS:
-        spec = next((r for r in experiment.runs if r.scenario == scenario and r.planner.value == planner), None)
+        spec = next((r for r in experiment.runs if r.scenario == scenario and r.planner == planner), None)
         if spec is None:
             continue
         sc = load_scenario_values(spec.scenario_path, spec.overrides)

@@ -15,14 +15,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from occsim.game.danger import danger_zone
+from occsim.episode.overlays import DANGER_SPACING_M, danger_intervals  # noqa: F401 (re-exported)
 from occsim.game.ego import EgoState
 from occsim.game.observed import Observed
 from occsim.planning.base import PlannerKind
 from occsim.scenarios.model import Scenario
-
-#: spacing of the pursuer rear positions tested for danger along each lane [m]
-DANGER_SPACING_M = 1.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,25 +40,6 @@ class GameMoment:
     hidden: tuple[tuple[str, float, float], ...]
     obstacles: Observed
     danger: dict[str, np.ndarray]
-
-
-def _runs(mask: np.ndarray, s: np.ndarray, half: float) -> np.ndarray:
-    """(P, 2) intervals covering the runs of True samples (each sample stands for +-half)."""
-    if not mask.any():
-        return np.zeros((0, 2))
-    d = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
-    starts, ends = np.flatnonzero(d == 1), np.flatnonzero(d == -1) - 1
-    return np.column_stack([s[starts] - half, s[ends] + half])
-
-
-def danger_intervals(ego: EgoState, obstacles: Observed, game, lane: int) -> np.ndarray:
-    """Rear positions on ``lane`` where a pursuer at the lane's top (ODD) speed is in the
-    danger zone of ``ego``, as (P, 2) intervals [m]."""
-    ln = game.graph.lanes[lane]
-    rear = np.arange(0.0, ln.length, DANGER_SPACING_M)
-    speed = np.full(len(rear), game.odd.v_max(ln.speed_limit))
-    inside = danger_zone(ego, obstacles, game, lane, rear, speed, game.odd.l_min)
-    return _runs(np.asarray(inside, dtype=bool), rear, DANGER_SPACING_M / 2)
 
 
 def capture(scenario: Scenario, planner: PlannerKind, times: tuple[float, ...], seed: int = 0

@@ -17,8 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from occsim.errors import OccsimInputError
-from occsim.planning.base import PlannerKind
-from occsim.planning.registry import parse_kind
+from occsim.planning.registry import parse_planner
 
 
 @dataclass(frozen=True)
@@ -228,8 +227,9 @@ def interval(value: Any, where: object, lo: float | None = None, hi: float | Non
     return a, b
 
 
-def planner_list(value: Any, where: object) -> tuple[PlannerKind, ...]:
-    """A non-empty list of planner names -> kinds, duplicates dropped, in the file's order."""
+def planner_list(value: Any, where: object) -> tuple[str, ...]:
+    """A non-empty list of planner names (built-in kinds, entry points of ``occsim.planners``,
+    ``package.module:ClassName``), each checked, duplicates dropped, in the file's order."""
     if not isinstance(value, list) or not value or not all(isinstance(p, str) for p in value):
         raise OccsimInputError(f"{where}: planners must be a non-empty list of names, got {value!r}")
-    return tuple(dict.fromkeys(parse_kind(p) for p in value))
+    return tuple(dict.fromkeys(parse_planner(p) for p in value))

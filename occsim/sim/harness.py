@@ -18,7 +18,8 @@ from occsim.road.lanes import RoadNetwork
 from occsim.road.route import Route
 from occsim.scenarios.model import Scenario
 from occsim.sim import pursuers as pursuer_rules
-from occsim.sim.session import STEP_LENGTH_S, SumoSession
+from occsim.sim.gui import GuiView
+from occsim.sim.session import STEP_LENGTH_S, Backend, SumoSession
 from occsim.sim.snapshot import EgoPose, Snapshot, VehicleArrays, VehicleKind
 from occsim.sim.traffic import write_flow_file
 
@@ -56,8 +57,10 @@ class Harness:
     """Runs one scenario in SUMO. Use as a context manager; ``step`` advances 0.1 s."""
 
     def __init__(self, scenario: Scenario, net: RoadNetwork, route: Route, seed: int = 0,
-                 sumo_args: tuple[str, ...] = ()):
-        """``sumo_args``: extra command-line options for SUMO (e.g. ``--fcd-output``)."""
+                 sumo_args: tuple[str, ...] = (), backend: Backend = Backend.LIBSUMO,
+                 gui_delay_ms: float = 100.0):
+        """``sumo_args``: extra command-line options for SUMO (e.g. ``--fcd-output``);
+        ``backend``: libsumo, or TraCI with sumo / sumo-gui (``session.Backend``)."""
         self.scenario = scenario
         self.net = net
         self.route = route
@@ -69,7 +72,7 @@ class Harness:
             routes.append(write_flow_file(scenario.flows, Path(self._tmp.name) / "flows.rou.xml",
                                           end_s=scenario.duration_s + 10.0))
         self.session = SumoSession(scenario.net_file, scenario.additional_files, tuple(routes), seed,
-                                   extra_args=tuple(sumo_args))
+                                   extra_args=tuple(sumo_args), backend=backend, gui_delay_ms=gui_delay_ms)
         self.ls = None
         self.t0 = 0.0
         self.kinds: dict[str, VehicleKind] = {}
@@ -89,6 +92,12 @@ class Harness:
             self.session.__exit__(None, None, None)
             raise
         return self
+
+    def gui_view(self, layers: tuple[str, ...]) -> GuiView | None:
+        """The overlay view following the ego on the GUI backend (None on the others)."""
+        if self.session.backend is not Backend.GUI:
+            return None
+        return GuiView(self.ls, layers, follow=EGO_ID)
 
     def __exit__(self, *exc) -> None:
         self.session.__exit__(*exc)

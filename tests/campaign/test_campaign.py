@@ -73,7 +73,7 @@ def test_every_sample_runs_once_per_planner_with_the_same_scenario_and_seed():
         by_sample.setdefault(sample.sample_id, []).append(spec)
     assert len(by_sample) == 8
     for specs in by_sample.values():
-        assert sorted(s.planner.value for s in specs) == ["baseline", "hybrid", "naive"]
+        assert sorted(s.planner for s in specs) == ["baseline", "hybrid", "naive"]
         assert len({(s.seed, s.overrides_text(), s.scenario_path, s.digest) for s in specs}) == 1
     # with traffic, the samples differ from the summit's and carry the label's own digest
     digests = {spec.scenario: spec.digest for spec, _ in runs.values()}

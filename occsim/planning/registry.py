@@ -62,13 +62,20 @@ def _import_reference(name: str) -> type:
     return _checked(name, obj)
 
 
-@functools.lru_cache(maxsize=None)
-def planner_class(name: str) -> type:
+def planner_class(name: str | PlannerKind) -> type:
     """The class a planner name stands for (raises :class:`OccsimInputError`, one line).
 
     A built-in kind (``hybrid``, ``baseline``, ``naive``) wins over an entry point of the same
-    name; a name with a colon is a ``package.module:ClassName`` reference."""
+    name; a name with a colon is a ``package.module:ClassName`` reference. Resolutions are
+    cached, except classes of ``__main__`` (a notebook may redefine them)."""
     name = planner_name(name)
+    if name.startswith("__main__:"):
+        return _import_reference(name)
+    return _resolved(name)
+
+
+@functools.lru_cache(maxsize=None)
+def _resolved(name: str) -> type:
     try:
         return _builtin(PlannerKind(name))
     except ValueError:
@@ -84,6 +91,9 @@ def planner_class(name: str) -> type:
         raise OccsimInputError(f"planner {name!r}: entry point {found[0].value!r} failed to load: "
                                f"{type(exc).__name__}: {exc}") from None
     return _checked(name, obj)
+
+
+planner_class.cache_clear = _resolved.cache_clear  # type: ignore[attr-defined]
 
 
 def planner_name(planner: str | PlannerKind) -> str:

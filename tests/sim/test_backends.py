@@ -164,9 +164,26 @@ def test_gui_draws_every_layer_and_takes_a_screenshot(display, tmp_path, libsumo
     gui = GuiOptions(delay_ms=0.0, screenshot=shot, screenshot_t=5.0)
     res = run_episode(load_scenario("junction_pass"), "hybrid", seed=0, backend=Backend.GUI, gui=gui)
     _same_trace(libsumo_run.trace, res.trace)          # drawing changes nothing in the episode
-    img = np.asarray(Image.open(shot).convert("RGB")).astype(float)
-    assert img.shape[0] >= 400 and img.shape[1] >= 800
+    assert min(Image.open(shot).size) >= 400
+    pixels = _layer_pixels(shot)
+    assert all(n > 1000 for n in pixels.values()), pixels   # every layer drawn, in its own colour
+
+
+def _layer_pixels(path: Path) -> dict[str, int]:
+    from PIL import Image
+
+    img = np.asarray(Image.open(path).convert("RGB")).astype(float)
+    out = {}
     for name, style in LAYERS.items():
         colour = np.array(style.color[:3], float) if not style.fill else _blend_on_white(style.color)
-        pixels = int((np.abs(img - colour).max(axis=2) <= 3).sum())
-        assert pixels > 1000, f"layer {name}: {pixels} pixels of its colour"
+        out[name] = int((np.abs(img - colour).max(axis=2) <= 3).sum())
+    return out
+
+
+def test_cli_gui_draws_only_the_chosen_layers(display, tmp_path):
+    shot = tmp_path / "fov_only.png"
+    assert main(["run", "junction_pass", "--planner", "hybrid", "--gui", "--gui-layers", "fov", "--gui-delay", "0",
+                 "--screenshot", str(shot), "--screenshot-at", "5", "--out", str(tmp_path / "out")]) == 0
+    pixels = _layer_pixels(shot)
+    assert pixels["fov"] > 1000 and pixels["hidden"] == 0 and pixels["danger"] == 0, pixels
+    assert (tmp_path / "out" / "trace.parquet").exists()

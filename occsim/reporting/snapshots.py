@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from occsim.episode.overlays import DANGER_SPACING_M, danger_intervals  # noqa: F401 (re-exported)
+from occsim.episode.overlays import danger_intervals
 from occsim.game.ego import EgoState
 from occsim.game.observed import Observed
 from occsim.planning.base import PlannerKind

@@ -42,28 +42,34 @@ def network_names(root: Path | None = None) -> list[str]:
     return sorted(p.name for p in root.iterdir() if p.is_dir() and (p / f"{p.name}.nod.xml").exists())
 
 
+def run_netconvert(node_file: Path, edge_file: Path, out_file: Path, con_file: Path | None = None) -> Path:
+    """Run netconvert with :data:`NETCONVERT_OPTIONS` on plain-XML sources, writing ``out_file``.
+    Paths are passed relative to the output folder, which keeps the generated header free of
+    machine-specific folders. Raises RuntimeError with netconvert's last error line."""
+    out_dir = out_file.parent
+    out_dir.mkdir(parents=True, exist_ok=True)
+
+    def rel(path: Path) -> str:
+        return os.path.relpath(path, out_dir)
+
+    cmd = [sumo_binary("netconvert"), "--node-files", rel(node_file), "--edge-files", rel(edge_file)]
+    if con_file is not None:
+        cmd += ["--connection-files", rel(con_file)]
+    cmd += ["--output-file", out_file.name, *NETCONVERT_OPTIONS]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=out_dir)
+    if proc.returncode != 0:
+        raise RuntimeError(f"netconvert failed for {out_file.name}: {proc.stderr.strip().splitlines()[-1:]}")
+    return out_file
+
+
 def build_network(name: str, src_root: Path | None = None, out_dir: Path | None = None) -> Path:
     """Run netconvert on ``src_root/name``; write ``name.net.xml`` into ``out_dir`` (default: the
     package's ``networks/name``)."""
     src = (src_root or sources_dir()) / name
     out_dir = out_dir or networks_dir() / name
-    out_dir.mkdir(parents=True, exist_ok=True)
-    out = out_dir / f"{name}.net.xml"
-
-    def rel(path: Path) -> str:
-        return os.path.relpath(path, out_dir)
-
-    cmd = [sumo_binary("netconvert"), "--node-files", rel(src / f"{name}.nod.xml"),
-           "--edge-files", rel(src / f"{name}.edg.xml")]
     con = src / f"{name}.con.xml"
-    if con.exists():
-        cmd += ["--connection-files", rel(con)]
-    cmd += ["--output-file", out.name, *NETCONVERT_OPTIONS]
-    # Paths relative to the output folder keep the generated header free of machine-specific folders.
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=out_dir)
-    if proc.returncode != 0:
-        raise RuntimeError(f"netconvert failed for {name}: {proc.stderr.strip().splitlines()[-1:]}")
-    return out
+    return run_netconvert(src / f"{name}.nod.xml", src / f"{name}.edg.xml", out_dir / f"{name}.net.xml",
+                          con if con.exists() else None)
 
 
 def strip_generated_header(text: str) -> str:

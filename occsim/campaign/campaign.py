@@ -9,6 +9,7 @@ Layout of the output folder::
     DIR/summary.md, DIR/summary.csv       per scenario x planner
     DIR/failures/<scenario>__<planner>__<sample>.toml   one per collision (any planner)
     DIR/falsify/...        the falsification search, when asked for (see ``falsify.py``)
+    DIR/generated/junction_<seed>/   the generated junctions, when the file names a family
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import pandas as pd
 
 from occsim.batch.runner import BatchResult, run_batch
 from occsim.campaign.config import CampaignConfig
+from occsim.campaign.generated import materialise
 from occsim.campaign.report import campaign_markdown, summarise_campaign
 from occsim.campaign.runs import LabelInfo, check_spaces, run_specs
 from occsim.campaign.space import PursuerSample, draw_samples
@@ -102,8 +104,10 @@ def settings_json(config: CampaignConfig) -> bytes:
 def run_campaign(config: CampaignConfig, out_dir: Path, runner, *, progress: bool = True,
                  fresh: bool = False, infos: dict[str, LabelInfo] | None = None) -> CampaignResult:
     """Run (or resume; ``fresh``: run again) the campaign into ``out_dir`` on ``runner`` and
-    write its tables (``infos``: :func:`check_spaces` of ``config``, if already done)."""
+    write its tables (``infos``: :func:`check_spaces` of ``config``, if already done). A
+    generated-junction family is built into ``out_dir`` first."""
     out_dir = Path(out_dir)
+    config = materialise(config, out_dir)
     infos = check_spaces(config) if infos is None else infos
     runs = campaign_runs(config, infos)
     # the batch copies its source file beside the journal; a campaign built in code has none
@@ -125,6 +129,7 @@ def run_campaign(config: CampaignConfig, out_dir: Path, runner, *, progress: boo
 def run_with_search(config: CampaignConfig, out_dir: Path, runner, *, progress: bool = True, fresh: bool = False):
     """The campaign, then (with ``config.falsify.iterations``) the falsification search, on one
     pool: (CampaignResult, SearchResult or None)."""
+    config = materialise(config, Path(out_dir))
     infos = check_spaces(config)  # bad input fails before any worker starts
     with runner:
         result = run_campaign(config, out_dir, runner, progress=progress, fresh=fresh, infos=infos)

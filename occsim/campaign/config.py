@@ -26,6 +26,10 @@ A campaign TOML (``experiments/campaign*.toml``)::
     weight = 3.0                        # optional; default 1
     spawn_time_s = [0.0, 1.5]           # optional; default the scenario's range
 
+    [generated]                         # optional: drawn junctions (see ``generated.py``)
+    count = 6
+    seed = 0
+
 A scenario given on the command line that the file does not describe gets a default space:
 the lanes and routes of its own pursuers, spawn times over the first third of the episode.
 """
@@ -38,6 +42,7 @@ from typing import Any
 
 from occsim.errors import OccsimInputError
 from occsim.batch.grid import load_scenario_values
+from occsim.campaign.generated import GeneratedFamily, parse_generated
 from occsim.campaign.space import ALL_BEHAVIOURS, LaneOption, SampleSpace
 from occsim.planning.base import PlannerKind
 from occsim.scenarios.loader import locate_scenario
@@ -45,7 +50,7 @@ from occsim.scenarios.model import Behaviour
 from occsim.scenarios.validation import (Where, check_keys, choice_list, flatten, integer, interval, number,
                                          planner_list, read_toml, string)
 
-_TOP = {"name", "description", "episodes", "planners", "seed", "falsify", "scenario"}
+_TOP = {"name", "description", "episodes", "planners", "seed", "falsify", "scenario", "generated"}
 _ENTRY = {"name", "duration_s", "spawn_time_s", "speed_frac", "trigger_s", "behaviours", "lane", "set"}
 _LANE = {"lane", "route", "pos_frac", "weight", "spawn_time_s"}
 _FALSIFY = {"iterations", "population", "elite_frac", "min_std", "smoothing"}
@@ -85,6 +90,8 @@ class CampaignConfig:
         spaces: the sampling space of each label.
         falsify: search settings.
         source: the campaign file (None for a campaign built in code).
+        generated: the generated-junction family still to be built into the output folder
+            (``generated.materialise`` appends its scenarios to ``labels`` and ``spaces``).
     """
 
     name: str
@@ -96,6 +103,7 @@ class CampaignConfig:
     spaces: tuple[SampleSpace, ...]
     falsify: FalsifySettings = FalsifySettings()
     source: Path | None = None
+    generated: GeneratedFamily | None = None
 
     def space(self, label: str) -> SampleSpace:
         return self.spaces[self.labels.index(label)]
@@ -177,8 +185,9 @@ def parse_campaign(raw: dict, source: Path) -> CampaignConfig:
     name = string(raw.get("name", source.stem), at / "name")
     description = string(raw.get("description", ""), at / "description")
     entries = raw.get("scenario", [])
-    if not isinstance(entries, list) or not entries:
-        raise OccsimInputError(f"{where}: no scenarios (add [[scenario]] tables)")
+    generated = parse_generated(raw["generated"], at / "generated") if "generated" in raw else None
+    if not isinstance(entries, list) or (not entries and generated is None):
+        raise OccsimInputError(f"{where}: no scenarios (add [[scenario]] tables or a [generated] family)")
     parsed = [parse_entry(e, at / "scenario" / i, resolve) for i, e in enumerate(entries)]
     labels = [label for label, _ in parsed]
     if len(set(labels)) != len(labels):
@@ -188,7 +197,7 @@ def parse_campaign(raw: dict, source: Path) -> CampaignConfig:
         planners=planner_list(raw.get("planners", [k.value for k in PlannerKind]), where),
         seed=integer(raw.get("seed", 0), at / "seed", 0), labels=tuple(labels),
         spaces=tuple(s for _, s in parsed), falsify=_falsify(raw.get("falsify", {}), at / "falsify"),
-        source=source)
+        source=source, generated=generated)
 
 
 def load_campaign(path: str | Path) -> CampaignConfig:
@@ -212,14 +221,19 @@ def default_space(spec: str, label: str) -> SampleSpace:
 def select(config: CampaignConfig, names: list[str] | None, *, episodes: int | None = None,
            planners: tuple[PlannerKind, ...] | None = None, seed: int | None = None,
            falsify_iterations: int | None = None) -> CampaignConfig:
-    """The campaign restricted to ``names`` (labels of the file, or any built-in or path) with
-    command-line settings layered over the file's."""
+    """The campaign restricted to ``names`` (labels of the file, ``generated`` for its
+    generated-junction family, or any built-in or path) with command-line settings layered
+    over the file's."""
     labels, spaces = list(config.labels), list(config.spaces)
+    generated = config.generated
     if names is not None:
         if not names:
             raise OccsimInputError("--scenarios: give at least one scenario")
+        if "generated" in names and generated is None:
+            raise OccsimInputError("--scenarios generated: the campaign file has no [generated] family")
+        generated = generated if "generated" in names else None
         chosen = []
-        for name in dict.fromkeys(names):
+        for name in dict.fromkeys(n for n in names if n != "generated"):
             if name in config.labels:
                 chosen.append((name, config.space(name)))
             else:
@@ -231,7 +245,7 @@ def select(config: CampaignConfig, names: list[str] | None, *, episodes: int | N
     if seed is not None and seed < 0:
         raise OccsimInputError(f"--seed must be >= 0, got {seed}")
     falsify = config.falsify if falsify_iterations is None else replace(config.falsify, iterations=falsify_iterations)
-    return replace(config, labels=tuple(labels), spaces=tuple(spaces),
+    return replace(config, labels=tuple(labels), spaces=tuple(spaces), generated=generated,
                    episodes=config.episodes if episodes is None else episodes,
                    planners=config.planners if planners is None else planners,
                    seed=config.seed if seed is None else seed, falsify=falsify)

@@ -166,3 +166,124 @@ def test_the_four_way_example_is_the_user_s_junction_built_from_its_committed_so
     again = write_junction(layout, tmp_path / "again", "four_way")
     for suffix in (".nod.xml", ".edg.xml", ".net.xml", ".poly.add.xml", ".sumocfg"):
         assert (again.folder / f"four_way{suffix}").read_text() == (FOUR_WAY / f"four_way{suffix}").read_text()
+
+
+# -- the two properties, with real SUMO --------------------------------------------------------
+# CI-sized: the ego starts 40 m before its incoming lane's end at 10 m/s and its goal is 20 m
+# past the exit (the generated scenarios' 100 m / 80 m only lengthen the straight parts).
+APPROACH_M, AFTER_M = 40.0, 20.0
+EGO_LENGTH_M = 4.5
+V_CREEP, BRAKE, ACCEL = 1.0, 2.0, 2.0     # [m/s], [m/s^2], [m/s^2]
+
+
+def time_bound(d_approach: float, l_zone: float, d_after: float, v0: float, v_lim: float) -> float:
+    """Time [s] to the goal of an ego that is slow but never waits (every distance of the
+    ego's footprint centre along its route):
+
+    1. approach: holds its start speed ``v0``, then brakes gently (BRAKE = 2 m/s^2, a quarter
+       of its limit) to the creep speed V_CREEP = 1 m/s just as its front reaches the junction
+       area: ``(d_approach - (v0^2 - V_CREEP^2) / (2 BRAKE)) / v0 + (v0 - V_CREEP) / BRAKE``;
+    2. creep: crosses the whole conflict zone at V_CREEP, from its front entering the junction
+       area to its rear leaving it, ``l_zone`` = the junction length along the route plus the
+       ego's length: ``l_zone / V_CREEP``;
+    3. leave: accelerates at ACCEL = 2 m/s^2 (half its limit) from V_CREEP to the speed limit
+       ``v_lim`` and holds it over the remaining ``d_after`` (or reaches the goal while still
+       accelerating).
+
+    Every phase is slower than the lattice's moves need to be (it brakes at up to 8 and
+    accelerates at up to 4 m/s^2, and creeping only has to reach the first foe lane), so a
+    planner that stops for a hidden vehicle that never comes, looks, and goes, is inside it.
+    An ego that waits at the junction for ever is not."""
+    t = (d_approach - (v0 ** 2 - V_CREEP ** 2) / (2 * BRAKE)) / v0 + (v0 - V_CREEP) / BRAKE + l_zone / V_CREEP
+    d_acc = (v_lim ** 2 - V_CREEP ** 2) / (2 * ACCEL)
+    if d_after <= d_acc:
+        return t + (math.sqrt(V_CREEP ** 2 + 2 * ACCEL * d_after) - V_CREEP) / ACCEL
+    return t + (v_lim - V_CREEP) / ACCEL + (d_after - d_acc) / v_lim
+
+
+def test_the_time_bound_by_hand():
+    # 30 m approach at 10 m/s: 24.75 m of it braking to 1 m/s (4.5 s), 5.25 m at 10 m/s;
+    # 10 m zone at 1 m/s; 47.98 m accelerating to 13.89 m/s (6.445 s) and 52.02 m at 13.89 m/s
+    expected = 0.525 + 4.5 + 10.0 + 6.445 + 52.0195 / 13.89
+    assert time_bound(30.0, 10.0, 100.0, 10.0, 13.89) == pytest.approx(expected, abs=1e-3)
+    # goal reached while accelerating: 4 m from 1 m/s at 2 m/s^2 takes 1.56 s
+    assert time_bound(30.0, 10.0, 4.0, 10.0, 13.89) == pytest.approx(0.525 + 4.5 + 10.0 + 1.5616, abs=1e-3)
+
+
+@pytest.fixture(scope="module")
+def junctions(tmp_path_factory):
+    """seed -> (generated junction, its short test scenario's overrides, the time bound)."""
+    out = {}
+    root = tmp_path_factory.mktemp("junctions")
+    for seed in (0, 1, 2, 6, 13):
+        j = generate_junction(seed, root / str(seed))
+        entry, exit_ = j.junction_s
+        start, goal = entry - APPROACH_M, exit_ + AFTER_M
+        bound = time_bound(entry - EGO_LENGTH_M / 2 - start, exit_ - entry + EGO_LENGTH_M,
+                           goal - (exit_ + EGO_LENGTH_M / 2), 10.0, j.layout.speed_mps)
+        out[seed] = (j, (("ego.start_s", start), ("ego.goal_s", goal)), bound)
+    return out
+
+
+FROZEN = ("measured on a37a3ac: the hybrid stops at t = 6.0 s with its centre 5.0 m before the junction "
+          "area (front 2.75 m short of it) and stands there to the end: Omega lets it rest only outside "
+          "the junction area, from where the corner building hides the cross road (issue 17, the new Omega)")
+
+
+@pytest.mark.parametrize("seed", [
+    0,    # 3 arms, left turn, the cross road has priority: goal at 9.3 s (bound 40.3 s)
+    1,    # 4 arms, right turn, the ego's road has priority: goal at 7.8 s (bound 27.4 s)
+    13,   # 4 arms, straight, the ego's road has priority: goal at 6.8 s (bound 36.2 s)
+    pytest.param(2, marks=pytest.mark.xfail(strict=True, reason=f"3 arms, left turn, 3 m setback: {FROZEN}")),
+    pytest.param(6, marks=pytest.mark.xfail(strict=True, reason=f"4 arms of 2 lanes, straight: {FROZEN}")),
+])
+def test_with_no_cross_traffic_the_hybrid_reaches_its_goal_within_the_derived_bound(junctions, seed):
+    """Property (a); the bound is :func:`time_bound`'s, per junction."""
+    j, overrides, bound = junctions[seed]
+    sc = load_scenario_values(str(j.scenario_file), (*overrides, ("duration_s", float(math.ceil(bound)))))
+    assert sc.pursuers == () and sc.flows == ()
+    summary = run_episode(sc, PlannerKind.HYBRID).summary
+    assert not summary["collided"]
+    assert summary["goal_reached"], (f"{j.layout.describe()}: progress {summary['progress_m']:.1f} m of "
+                                      f"{sc.ego.goal_s - sc.ego.start_s:.1f} in {summary['sim_time_s']:.1f} s")
+    assert summary["time_to_goal_s"] <= bound
+
+
+#: Pursuer samples per junction of property (b): every behaviour on each, lanes and the rest drawn.
+SAFETY_SEEDS = (0, 6)
+
+
+@pytest.fixture(scope="module")
+def safety_runs(junctions):
+    """(junction seed, sample, planner, summary) of every episode of property (b)."""
+    out = []
+    for seed in SAFETY_SEEDS:
+        j, overrides, _ = junctions[seed]
+        space = SampleSpace(scenario=str(j.scenario_file), lanes=tuple(LaneOption(f.lane, f.route, (0.6, 1.0))
+                                                                       for f in j.foe_lanes),
+                            spawn_time_s=(0.0, 4.0), speed_frac=(0.3, 1.0), trigger_s=(0.0, 3.0), duration_s=10.0,
+                            fixed=overrides)
+        rng = np.random.default_rng([seed, 17])
+        for behaviour in ALL_BEHAVIOURS:
+            sample = sample_at(space, int(rng.integers(len(space.lanes))), behaviour, rng.uniform(size=4),
+                               int(rng.integers(2**31 - 1)), f"junction_{seed}#{behaviour.value}")
+            sc = load_scenario_values(space.scenario, sample.overrides())
+            for planner in (PlannerKind.HYBRID, PlannerKind.BASELINE):
+                out.append((seed, sample, planner, run_episode(sc, planner, seed=sample.seed).summary))
+    return out
+
+
+def test_against_pursuers_drawn_from_the_hidden_set_hybrid_and_baseline_never_collide(safety_runs):
+    """Property (b): pursuers drawn from the tracked hidden set (the campaign's sampler, spawn
+    state ``pos_frac``/``speed_frac`` of the set at spawn time), every behaviour on every
+    junction, near the junction while the ego arrives."""
+    assert len(safety_runs) == len(SAFETY_SEEDS) * len(ALL_BEHAVIOURS) * 2
+    assert {(seed, s.behaviour) for seed, s, _, _ in safety_runs} == \
+        {(seed, b) for seed in SAFETY_SEEDS for b in ALL_BEHAVIOURS}
+    for seed, sample, planner, summary in safety_runs:
+        where = f"{planner.value} on junction {seed}, {sample.sample_id} ({sample.lane}, {sample.route})"
+        assert summary["pursuers_spawned"] == 1 and summary["pursuer_admissible"] is True, where
+        assert not summary["collided"] and summary["n_collisions"] == 0, where
+    # the pursuers do come near: most pass within sensor range, some close to the ego
+    gaps = np.array([s["min_gap_to_pursuer_m"] for *_, s in safety_runs], dtype=float)
+    assert np.isfinite(gaps).mean() >= 0.8 and np.nanmin(gaps) < 10.0

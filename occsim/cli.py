@@ -198,7 +198,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--config", help="campaign TOML (default: the built-in campaign.toml)")
     c.add_argument("--episodes", type=int, help="samples per scenario, each run by every planner (default 10)")
     c.add_argument("--scenarios", nargs="+", metavar="NAME",
-                   help="scenarios of the campaign file, or any built-in or path (comma or space separated)")
+                   help="scenarios of the campaign file (generated: its generated-junction family), or any built-in or path (comma or space separated)")
     c.add_argument("--planners", help="comma-separated planners (default hybrid,baseline,naive)")
     c.add_argument("--seed", type=int, help="campaign seed (default 0): same seed, same samples")
     c.add_argument("--falsify-iterations", type=int, metavar="K",

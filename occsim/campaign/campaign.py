@@ -15,7 +15,7 @@ Layout of the output folder::
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import pandas as pd
@@ -107,8 +107,10 @@ def run_campaign(config: CampaignConfig, out_dir: Path, runner, *, progress: boo
     write its tables (``infos``: :func:`check_spaces` of ``config``, if already done). A
     generated-junction family is built into ``out_dir`` first."""
     out_dir = Path(out_dir)
-    config = materialise(config, out_dir)
-    infos = check_spaces(config) if infos is None else infos
+    if infos is None:
+        config, infos = _with_generated(config, out_dir, check_spaces(config))
+    else:
+        config = materialise(config, out_dir)
     runs = campaign_runs(config, infos)
     # the batch copies its source file beside the journal; a campaign built in code has none
     source = config.source if config.source is not None else out_dir / "no-source"
@@ -126,11 +128,21 @@ def run_campaign(config: CampaignConfig, out_dir: Path, runner, *, progress: boo
     return CampaignResult(out_dir, table, summary, markdown, tuple(failures), batch, infos)
 
 
+def _with_generated(config: CampaignConfig, out_dir: Path, infos: dict[str, LabelInfo]):
+    """(config, infos) with the generated-junction family built into ``out_dir`` and checked."""
+    full = materialise(config, out_dir)
+    if full is config:
+        return config, infos
+    added = full.labels[len(config.labels):]
+    only = replace(full, labels=added, spaces=full.spaces[len(config.labels):])
+    return full, {**infos, **check_spaces(only)}
+
+
 def run_with_search(config: CampaignConfig, out_dir: Path, runner, *, progress: bool = True, fresh: bool = False):
     """The campaign, then (with ``config.falsify.iterations``) the falsification search, on one
     pool: (CampaignResult, SearchResult or None)."""
-    config = materialise(config, Path(out_dir))
-    infos = check_spaces(config)  # bad input fails before any worker starts
+    infos = check_spaces(config)  # bad input fails before anything is written or any worker starts
+    config, infos = _with_generated(config, Path(out_dir), infos)
     with runner:
         result = run_campaign(config, out_dir, runner, progress=progress, fresh=fresh, infos=infos)
         search = None

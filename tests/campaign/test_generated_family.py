@@ -109,3 +109,12 @@ def test_a_tiny_generated_campaign_runs_with_real_sumo(tmp_path):
     assert set(table["scenario"]) == {"junction_3", "junction_4"}
     assert (table["pursuers_spawned"] == 1).all() and (table["pursuer_admissible"] == True).all()  # noqa: E712
     assert set(result.summary["scenario"]) >= {"junction_3", "junction_4"}
+
+
+def test_bad_input_beside_a_family_fails_before_the_junctions_are_built(tmp_path):
+    from occsim.campaign.campaign import run_with_search
+
+    config = _load(tmp_path, FILE.replace('lane = "E0_0"', 'lane = "nowhere_0"'))
+    with pytest.raises(OccsimInputError, match="nowhere_0"):
+        run_with_search(config, tmp_path / "out", ProcessRunner(1), progress=False)
+    assert not (tmp_path / "out").exists()

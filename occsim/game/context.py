@@ -131,6 +131,7 @@ class GameContext:
             n_band=cross.n_band, band_c=cross.centre, band_h=cross.half, band_own=cross.own.astype(np.int64),
             road_lo=cross.road_lo, road_hi=cross.road_hi,
             om_valid=safe.valid, om_run=safe.run_end, om_slot=safe.slot.astype(np.int64),
+            om_enter=safe.enter,
             lpx=lpx, lpy=lpy, lps=lps, lvoff=lvoff, lane_slot=slot, lane_vmax=vmax,
             mp_s=mp_s, mp_l=mp_l, mp_ok=mp_ok, mp_off=mp_off,
             LO=tables.LO, HI=tables.HI, PRES=tables.PRES, CERT=tables.CERT,

@@ -131,12 +131,16 @@ class SafeSetTable:
 
     Attributes:
         valid: (n_s, n_l) 1 where a still-standing ego anywhere in the cell is in Ω's lanes.
+        enter: (n_s, n_l) 1 where ``valid`` and the cell's footprints are also clear of every
+            junction area: where a manoeuvre that is still moving switches to its stop (inside
+            a junction it may only stop by braking to rest; see ``kernels.rollout``).
         run_end: (n_s, n_l) path arc length where the run of valid cells ahead ends [m].
         slot: (n_s, n_l) own-lane slot of the cell (-1 where not valid).
         margin: extra clearance to lane edges and junctions beyond the cell inflation [m].
     """
 
     valid: np.ndarray
+    enter: np.ndarray
     run_end: np.ndarray
     slot: np.ndarray
     margin: float
@@ -200,9 +204,14 @@ class SafeSetTable:
             else:
                 cont = np.full(grid.n_l, upper[i])
             run_end[i] = np.where(valid[i] == 1, cont, 0.0)
-        for a in (valid, run_end, slot):
+        enter = valid.copy()
+        junctions = [shapely.Polygon(p) for p in net.junction_shapes.values()]
+        if junctions:
+            inside = shapely.intersects(feet, unary_union(junctions))
+            enter[ii[inside], jj[inside]] = 0
+        for a in (valid, enter, run_end, slot):
             a.setflags(write=False)
-        return SafeSetTable(valid=valid, run_end=run_end, slot=slot, margin=margin)
+        return SafeSetTable(valid=valid, enter=enter, run_end=run_end, slot=slot, margin=margin)
 
 
 def own_junctions(net: RoadNetwork, lanes: list[str]) -> list:

@@ -16,7 +16,7 @@ from numba.experimental import structref
 CONTEXT_FIELDS = (
     "fp", "grid", "acc", "acc_floor", "rpx", "rpy", "rps",
     "n_band", "band_c", "band_h", "band_own", "road_lo", "road_hi",
-    "om_valid", "om_run", "om_slot",
+    "om_valid", "om_run", "om_slot", "om_enter",
     "lpx", "lpy", "lps", "lvoff", "lane_slot", "lane_vmax",
     "mp_s", "mp_l", "mp_ok", "mp_off",
     "LO", "HI", "PRES", "CERT", "off", "i0", "nw",

@@ -233,7 +233,10 @@ def roll_to_omega(C, o, W, r):
             W.mi[r, MI_STATUS] = ST_OFF_ROAD
             W.mi[r, MI_N_STEPS] = n + 1
             return -1, -1
-        if abs(vl) <= eps:
+        # a manoeuvre still moving switches to its stop only where Ω lies outside every
+        # junction area (else driving on through the junction is the escape it stands for);
+        # once at rest, any cell of Ω will do (the creep stop line inside a junction)
+        if abs(vl) <= eps and (v <= 0.0 or C.om_enter[i, j] == 1):
             sl = omega_core(C, o, s, l, v, vl, W.OS, W.OK, n)
             if sl >= 0:
                 return n, sl

@@ -79,3 +79,39 @@ def test_kernel_omega_implies_exact_omega():
             agree += fast == ref
         assert n_true > 10
     assert agree > 0.85 * 450
+
+
+#: The T junction's lanes on which a vehicle can drive into an ego turning left from the stem
+#: (S2J_0 -> :J_3_0 -> J2W_0), listed by hand from the network: the main road both ways and
+#: every movement off it (straight, right into the stem, left into the stem in its two
+#: pieces), and the stem's outgoing lane. Not listed: the ego's own lanes and the stem's right
+#: turn :J_2_0, which only the ego's followers can take.
+T_JUNCTION_FOES = ("W2J_0", "E2J_0", "J2E_0", "J2S_0", ":J_0_0", ":J_1_0", ":J_4_0", ":J_5_0", ":J_6_0")
+
+
+def test_omega_at_the_t_junction_reaches_into_it_and_keeps_clear_of_every_foe_lane():
+    """Ω by conflict areas: a still ego may stand past the old stop (the junction area begins
+    at s = 92.5 - 2.25 for the ego's centre), never touching a listed foe lane. Leaving any foe
+    lane out of Ω's table (e.g. the left turn's second piece :J_6_0) puts Ω cells on it and
+    fails here."""
+    from shapely.geometry import LineString
+
+    from occsim.game.occupancy import footprint_polygon
+
+    ctx = context("junction")
+    lanes = {lid: LineString(ctx.net.lane(lid).centre.xy).buffer(ctx.net.lane(lid).width / 2, cap_style="flat")
+             for lid in T_JUNCTION_FOES}
+    inside, furthest = 0, -np.inf
+    for s in np.arange(80.0, 130.0, 0.125):
+        for l in (-0.5, -0.25, 0.0, 0.25, 0.5):
+            ego = EgoState(float(s), l, 0.0)
+            if not inv_safe_state(ego, None, ctx):
+                continue
+            foot = footprint_polygon(ctx.route, float(s), l, 0.0, ctx.limits)
+            touched = [lid for lid, poly in lanes.items() if poly.intersects(foot)]
+            assert not touched, (s, l, touched)
+            inside += 1
+            if s < 110.0:
+                furthest = max(furthest, s)
+    assert inside > 100
+    assert furthest > 92.5 - 2.25, furthest   # past where the junction area begins

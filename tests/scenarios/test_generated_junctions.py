@@ -225,17 +225,12 @@ def junctions(tmp_path_factory):
     return out
 
 
-FROZEN = ("measured on a37a3ac: the hybrid stops at t = 6.0 s with its centre 5.0 m before the junction "
-          "area (front 2.75 m short of it) and stands there to the end: Omega lets it rest only outside "
-          "the junction area, from where the corner building hides the cross road (issue 17, the new Omega)")
-
-
 @pytest.mark.parametrize("seed", [
     0,    # 3 arms, left turn, the cross road has priority: goal at 9.3 s (bound 40.3 s)
     1,    # 4 arms, right turn, the ego's road has priority: goal at 7.8 s (bound 27.4 s)
     13,   # 4 arms, straight, the ego's road has priority: goal at 6.8 s (bound 36.2 s)
-    pytest.param(2, marks=pytest.mark.xfail(strict=True, reason=f"3 arms, left turn, 3 m setback: {FROZEN}")),
-    pytest.param(6, marks=pytest.mark.xfail(strict=True, reason=f"4 arms of 2 lanes, straight: {FROZEN}")),
+    2,    # 3 arms, left turn, 3 m setback: froze before the junction until Ω by conflict areas
+    6,    # 4 arms of 2 lanes, straight: froze before the junction until Ω by conflict areas
 ])
 def test_with_no_cross_traffic_the_hybrid_reaches_its_goal_within_the_derived_bound(junctions, seed):
     """Property (a); the bound is :func:`time_bound`'s, per junction."""

@@ -11,6 +11,25 @@ def _first_time(t: np.ndarray, mask: np.ndarray) -> float:
     return float(t[idx[0]]) if len(idx) else float("nan")
 
 
+#: Below this speed the ego counts as at rest [m/s].
+REST_MPS = 0.1
+
+
+def max_standstill(t: np.ndarray, v: np.ndarray, before_goal: np.ndarray) -> float:
+    """Longest time [s] the ego stood still (speed below ``REST_MPS``) while the goal was not
+    yet reached: the freeze of a planner that never dares to go. Each tick counts for the
+    time to the next one (the last tick for the median tick length)."""
+    if len(t) == 0:
+        return 0.0
+    dt = np.diff(t, append=t[-1] + (float(np.median(np.diff(t))) if len(t) > 1 else 0.0))
+    rest = (v < REST_MPS) & before_goal
+    best = run = 0.0
+    for still, d in zip(rest.tolist(), dt.tolist()):
+        run = run + d if still else 0.0
+        best = max(best, run)
+    return float(best)
+
+
 def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s: float | None,
               crest_s: float | None, ego_length: float, overtaken: bool | None) -> dict:
     """Summary fields of docs/DESIGN.md §6.1 computable from the trace and route facts.
@@ -50,6 +69,7 @@ def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s:
         "plan_ms_median": float(np.median(plan_ms)) if len(plan_ms) else float("nan"),
         "plan_ms_p95": float(np.percentile(plan_ms, 95)) if len(plan_ms) else float("nan"),
         "plan_ms_max": float(np.max(plan_ms)) if len(plan_ms) else float("nan"),
+        "max_standstill_s": max_standstill(t, v, ~np.maximum.accumulate(goal_mask)) if len(t) else 0.0,
     }
     if "replanned" in trace:
         rp = plan_ms[trace["replanned"].to_numpy(dtype=bool)]

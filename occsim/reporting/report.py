@@ -90,6 +90,9 @@ def _group_row(g: pd.DataFrame, plan: str) -> dict:
             row[name] = float("nan")
     row["speed_at_crest_mps"] = _nanmean(ok["speed_at_crest_mps"]) if n and "speed_at_crest_mps" in ok else float("nan")
     row["max_lateral_m"] = _nanmean(ok["max_lateral_m"]) if n and "max_lateral_m" in ok else float("nan")
+    # the worst freeze of the group: the longest standstill short of the goal in any run
+    row["max_standstill_s"] = (float(ok["max_standstill_s"].max())
+                               if n and "max_standstill_s" in ok and ok["max_standstill_s"].notna().any() else float("nan"))
     row["error"] = str(errors.iloc[0]) if len(errors) else ""
     return row
 

@@ -23,16 +23,45 @@ def test_own_lane_in_omega_opposite_lane_not():
     assert not inv_safe_state(EgoState(end - 2.25 - 56.25 + 1.0, 0.0, 30.0), None, ctx)
 
 
-def test_junction_stopping_before_not_inside():
-    """Ω before the T junction iff braking at 8 m/s^2 stops the footprint before the junction
-    area (S2J_0 ends at s = 92.5 where the junction begins); never inside the junction."""
+#: The T junction's lanes on which a vehicle can drive into an ego turning left from the stem
+#: (S2J_0 -> :J_3_0 -> J2W_0), listed by hand from the network: the main road both ways and
+#: every movement off it (straight, right into the stem, left into the stem in its two
+#: pieces), and the stem's outgoing lane. Not listed: the ego's own lanes and the stem's right
+#: turn :J_2_0, which only the ego's followers can take.
+T_JUNCTION_FOES = ("W2J_0", "E2J_0", "J2E_0", "J2S_0", ":J_0_0", ":J_1_0", ":J_4_0", ":J_5_0", ":J_6_0")
+
+
+def _t_junction_creep_line(ctx, l: float = 0.0, grow: float = 0.0) -> float:
+    """The ego centre's route arc length [m] where its footprint (going straight up the stem at
+    offset ``l``, grown by ``grow``) first touches the area of a hand-listed foe lane
+    (``T_JUNCTION_FOES``)."""
+    from occsim.game.conflicts import foe_area
+    from occsim.game.occupancy import footprint_polygon
+
+    areas = [foe_area(ctx.net.lane(lid)) for lid in T_JUNCTION_FOES]
+    for s in np.arange(80.0, 110.0, 0.01):
+        foot = footprint_polygon(ctx.route, float(s), l, 0.0, ctx.limits).buffer(grow, join_style="mitre")
+        if any(a.intersects(foot) for a in areas):
+            return float(s)
+    raise AssertionError("no foe lane along the route")
+
+
+def test_junction_stopping_before_the_creep_line_not_past_it():
+    """Ω before the T junction iff braking at 8 m/s^2 stops the footprint before the creep
+    line, where it would first touch a foe lane's area. The table's line lies between the
+    exact one (centre on l = 0) and the one of the table's worst case (a pose anywhere in a
+    cell, grown by the cell inflation and margin): here the foe boundary (W2J's right turn into
+    the stem, with its body bulge) runs almost along the ego's left side, so that lateral
+    slack costs about 2 m. The turn through the junction is never in Ω."""
     ctx = context("junction")
-    end_of_approach = 92.5
-    margin = ctx.safe.margin + float(ctx.tables.r_cell[:, :, 0].max()) + ctx.grid.ds
+    exact = _t_junction_creep_line(ctx)
+    slack = ctx.safe.margin + float(ctx.tables.r_cell[:, :, 0].max())
+    worst = min(_t_junction_creep_line(ctx, l, slack) for l in (-0.5 * ctx.grid.dl, 0.5 * ctx.grid.dl))
+    assert 90.0 < worst < exact < 93.0, (worst, exact)
     for v in (0.0, 5.0, 10.0, 15.0):
         stop = v * v / 16.0
-        s_ok = end_of_approach - 2.25 - stop - margin - 0.05
-        s_bad = end_of_approach - 2.25 - stop + 0.05
+        s_ok = worst - stop - ctx.grid.ds - 0.05
+        s_bad = exact - stop + 0.05
         assert inv_safe_state(EgoState(s_ok, 0.0, v), None, ctx), v
         assert not inv_safe_state(EgoState(s_bad, 0.0, v), None, ctx), v
     for s in np.arange(93.0, 107.0, 1.0):            # the turn through the junction
@@ -81,26 +110,18 @@ def test_kernel_omega_implies_exact_omega():
     assert agree > 0.85 * 450
 
 
-#: The T junction's lanes on which a vehicle can drive into an ego turning left from the stem
-#: (S2J_0 -> :J_3_0 -> J2W_0), listed by hand from the network: the main road both ways and
-#: every movement off it (straight, right into the stem, left into the stem in its two
-#: pieces), and the stem's outgoing lane. Not listed: the ego's own lanes and the stem's right
-#: turn :J_2_0, which only the ego's followers can take.
-T_JUNCTION_FOES = ("W2J_0", "E2J_0", "J2E_0", "J2S_0", ":J_0_0", ":J_1_0", ":J_4_0", ":J_5_0", ":J_6_0")
 
 
 def test_omega_at_the_t_junction_reaches_into_it_and_keeps_clear_of_every_foe_lane():
     """Ω by conflict areas: a still ego may stand past the old stop (the junction area begins
-    at s = 92.5 - 2.25 for the ego's centre), never touching a listed foe lane. Leaving any foe
-    lane out of Ω's table (e.g. the left turn's second piece :J_6_0) puts Ω cells on it and
-    fails here."""
-    from shapely.geometry import LineString
-
+    at s = 92.5 - 2.25 for the ego's centre), never touching the area (``foe_area``: lane width
+    and body bulge) of a listed foe lane. Leaving a foe lane out of Ω's table (checked: the left
+    turn's second piece :J_6_0) puts Ω cells on it and fails here."""
+    from occsim.game.conflicts import foe_area
     from occsim.game.occupancy import footprint_polygon
 
     ctx = context("junction")
-    lanes = {lid: LineString(ctx.net.lane(lid).centre.xy).buffer(ctx.net.lane(lid).width / 2, cap_style="flat")
-             for lid in T_JUNCTION_FOES}
+    lanes = {lid: foe_area(ctx.net.lane(lid)) for lid in T_JUNCTION_FOES}
     inside, furthest = 0, -np.inf
     for s in np.arange(80.0, 130.0, 0.125):
         for l in (-0.5, -0.25, 0.0, 0.25, 0.5):

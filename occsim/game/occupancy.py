@@ -21,7 +21,8 @@ over the lane's segments (plus the join discs tested at distance W/2 + r). The h
 larger than the true set, never smaller.
 
 Also stored: *certain presence* (every pose's centre lies within W/2 + W_ego/2 - margin of the
-lane centre, measured inside one segment: the follower trigger, see danger.py) and the
+lane's centreline, and clear of its two flat end caps: the follower trigger, see danger.py;
+the distance is to the whole polyline, so presence carries across the lane's joints) and the
 smallest arc length certainly covered (from R eroded by r, which lies inside every footprint
 of the cell), an upper bound of the ego's rear on that lane.
 """

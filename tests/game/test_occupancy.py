@@ -106,3 +106,56 @@ def test_range_query_equals_union_of_cells():
             bhi = max(bhi, float(tab.HI[0, row][blk].max()))
             bpres &= bool(tab.PRES[0, row][blk].all())
         assert lo == blo and hi == bhi and pres == bpres
+
+
+def test_presence_holds_across_lane_joints():
+    """The summit's lanes are straight in plan but have polyline vertices where the slope
+    changes (250 m, the crest at 329.16 m, 408.32 m): an ego centred in its lane is certainly
+    in it there too. (Presence used to be judged inside one segment only, so it lapsed for
+    half a metre at each vertex and the follower rule with it: PlanSafe then rejected a 30 m/s
+    ego whose full stop ends on a vertex, with a follower 100 m behind.)"""
+    from _game_fixtures import shadows
+    from occsim.game.closed_loop import plan_safe
+    from occsim.game.ego import EgoState
+
+    ctx = context("summit")
+    own, opp = ctx.graph.index("E0_0"), ctx.graph.index("-E0_0")
+    vertices = ctx.graph.lanes[own].centre.s[1:-1]
+    assert len(vertices) == 3
+    for s in np.arange(5.0, 650.0, 0.25):
+        assert ctx.tables.present(own, float(s), 0.0, 0.0), s
+        assert not ctx.tables.present(opp, float(s), 0.0, 0.0), s
+    unsafe = []
+    for s in np.arange(150.0, 420.0, 0.5):
+        rear = s - 2.25 - 100.0 - 3.0
+        sh = shadows(ctx, [("E0_0", rear, rear + 3.0, 30.0, False)])
+        if not plan_safe(EgoState(s=float(s), l=0.0, v_lon=30.0, v_lat=0.0), sh, None, ctx):
+            unsafe.append(float(s))
+    assert unsafe == []
+
+
+@pytest.mark.parametrize("scene", ["summit", "junction"])
+def test_presence_near_lane_joints_is_certain(scene):
+    """Soundness where presence is judged across a joint: at poses within 2 m of the lanes'
+    interior vertices (the overtaking road has none), 'present' still implies the exact centre is within half the lane plus
+    half the ego width of the centreline and the footprint overlaps the lane."""
+    ctx = context(scene)
+    tab, g = ctx.tables, ctx.grid
+    rng = np.random.default_rng(4)
+    seen = 0
+    for k, lane in enumerate(ctx.graph.lanes):
+        line = shapely.LineString(lane.centre.xy)
+        for vx, vy in lane.centre.xy[1:-1]:
+            s0, _ = ctx.route.path.project(np.array([vx, vy]))
+            s = float(s0) + rng.uniform(-2.0, 2.0, 60)
+            l = rng.uniform(g.l0 + 0.1, g.l0 + g.n_l * g.dl - 0.1, 60)
+            psi = rng.uniform(-g.psi_max + 1e-6, g.psi_max - 1e-6, 60)
+            for q in range(60):
+                if not (0.0 <= s[q] <= ctx.route.length) or not tab.present(k, s[q], l[q], psi[q]):
+                    continue
+                seen += 1
+                centre = ctx.route.path.position(s[q], l[q])
+                assert line.distance(shapely.Point(centre)) <= lane.width / 2 + ctx.limits.width / 2
+                foot = footprint_polygon(ctx.route, s[q], l[q], psi[q], ctx.limits)
+                assert foot.intersects(lane_polygon(lane))
+    assert seen > 20

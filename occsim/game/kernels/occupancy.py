@@ -44,6 +44,12 @@ def occupancy_base_kernel(cells, body, segments, joins, out):
     u = np.empty(4)
     w = np.empty(4)
     n_seg = seg_lane.shape[0]
+    n_k = out_pres.shape[0]
+    # per lane, for the cell being filled: the centre's distance to the lane's centreline
+    # and whether its disc may reach past one of the lane's flat end caps
+    dist = np.empty(n_k)
+    lim = np.empty(n_k)
+    capped = np.zeros(n_k, dtype=np.bool_)
     for i in range(n_s):
         for j in range(n_l):
             x = cx[i, j]
@@ -52,6 +58,9 @@ def occupancy_base_kernel(cells, body, segments, joins, out):
             for kp in range(n_psi):
                 rmax = max(rmax, r_cell[i, j, kp])
             rt = r_trans[i, j]
+            dist[:] = INF
+            lim[:] = -INF
+            capped[:] = False
             for q in range(n_seg):
                 k = seg_lane[q]
                 mx = seg_x[q] + 0.5 * seg_len[q] * seg_tx[q]
@@ -68,6 +77,17 @@ def occupancy_base_kernel(cells, body, segments, joins, out):
                         and abs(wc) <= seg_hw[q] + hw - rt - pres_margin):
                     for kp in range(n_psi):
                         out_pres[k, i, j, kp] = 1
+                # the same across the lane's joints: every centre of the cell lies within rt
+                # of (x, y), so it is in the lane when (x, y) is within the limit less rt of
+                # the centreline (the distance is 1-Lipschitz) and the cell stays clear of
+                # the lane's two flat end caps (segments are stored per lane, in order)
+                ue = min(max(uc, 0.0), seg_len[q])
+                dist[k] = min(dist[k], math.sqrt((uc - ue) ** 2 + wc * wc))
+                if (q == 0 or seg_lane[q - 1] != k) and uc < rt:
+                    capped[k] = True
+                if (q == n_seg - 1 or seg_lane[q + 1] != k) and uc > seg_len[q] - rt:
+                    capped[k] = True
+                lim[k] = seg_hw[q] + hw - rt - pres_margin
                 for kp in range(n_psi):
                     r = r_cell[i, j, kp]
                     hd = chd[i] + psi_c[kp]
@@ -88,6 +108,10 @@ def occupancy_base_kernel(cells, body, segments, joins, out):
                         b = min(umax, seg_len[q])
                         if a <= b:
                             out_cert[k, i, j, kp] = min(out_cert[k, i, j, kp], seg_s[q] + a)
+            for k in range(n_k):
+                if not capped[k] and dist[k] <= lim[k]:
+                    for kp in range(n_psi):
+                        out_pres[k, i, j, kp] = 1
             # round joins at turning vertices: a disc of the lane half-width at arc length jv_s
             for q in range(jv_lane.shape[0]):
                 k = jv_lane[q]

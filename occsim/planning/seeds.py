@@ -13,6 +13,7 @@ from typing import Callable
 import numpy as np
 
 from occsim.game.ego import EgoState
+from occsim.planning.clearance import leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import LatticeSpec, lat_step, lon_step
 from occsim.planning.base import Observation
@@ -94,6 +95,25 @@ def lateral_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], a_lon
     return out
 
 
+def slow_then_go_seeds(root: EgoState, spec: LatticeSpec, v_cap: Callable[[float], float],
+                       firsts: tuple[float, ...] = (0.0, -2.0, -4.0), go: float = 4.0) -> list[Actions]:
+    """Active perception along the road: hold or shed speed for the first m steps (each of
+    ``firsts``, every m from 1 to the horizon less one), then accelerate at ``go`` as far as
+    the speed cap allows, with no lateral motion. Before a blind crest the view opens only
+    once the ego is near it: the plan that slows just enough and then drives on is two
+    constant phases, which neither a constant seed nor a small A* budget spent near the root
+    finds."""
+    n = spec.horizon_steps
+    out = []
+    for first in firsts:
+        acc, at = _lon_profile(root.s, root.v_lon, first, n - 1, spec, v_cap)
+        for m in range(1, n):
+            s, v = at[m - 1]
+            rest = _lon_profile(s, v, go, n - m, spec, v_cap)[0]
+            out.append([(a, 0.0) for a in acc[:m] + rest])
+    return out
+
+
 def edge_out_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], v_cap: Callable[[float], float],
                    pairs: tuple[int, ...] = (1, 2, 3), holds: tuple[float, ...] = (0.0, -2.0),
                    commit: tuple[float, ...] = (4.0, 2.0)) -> list[Actions]:
@@ -147,6 +167,9 @@ def planning_seeds(ctx: PlanningContext, obs: Observation, previous: Actions | N
     ego = obs.ego
     centres = lane_centres(ctx, ego.s)
     others = [c for c in centres if abs(c - ego.l) > 1.0]
+    # accelerating phases are futile behind an observed vehicle ahead in the ego's lane
+    clear_ahead = math.isinf(leader_room(ctx, obs)(ego))
     return (constant_seeds(spec, previous)
+            + (slow_then_go_seeds(ego, spec, ctx.speed_limit) if clear_ahead else [])
             + lateral_seeds(ego, spec, centres, (4.0, 0.0, -4.0), ctx.speed_limit)
             + edge_out_seeds(ego, spec, others, ctx.speed_limit))

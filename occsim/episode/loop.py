@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from occsim.episode.consistency import SurpriseLog
 from occsim.episode.metrics import summarise
 from occsim.episode.scene import SCENE_COLUMNS, scene_records
 from occsim.episode.sensing import ObservationTracker, SensorFrame, pursuer_mask, sense
@@ -120,6 +121,8 @@ class _Episode:
         # a pursuer present from t = 0 is admissible wherever it is: nothing was known before
         self.admissible: dict[int, bool] = {i: True for i in harness.spawn_states}
         self.mode = "open_loop"
+        self.surprises = SurpriseLog()
+        self.surprised = True
         self.rows: list[TraceRow] = []
         self.scene_rows: list[tuple] = []
         self.sumo_partners: set[str] = set()
@@ -144,6 +147,7 @@ class _Episode:
         set) and the planner's decision on it, with the planner's wall time [ms]."""
         snap, s = self.snap, self.state
         detected, obstacles, adversaries = self.tracker.update(snap, self.frame.detected)
+        self.surprises.record(snap.t, detected, obstacles)
         self.state = EgoState(s=s.s, l=s.l, v_lon=s.v_lon, v_lat=s.v_lat, t=snap.t)
         obs = Observation(t=snap.t, ego=self.state, speed_limit=self.ctx.planning.speed_limit(self.state.s),
                           obstacles=obstacles, adversaries=adversaries, hidden=self.hidden, detected=detected,
@@ -154,6 +158,7 @@ class _Episode:
         decision = self.planner.tick(obs, self.h.dt)
         plan_ms = (time.perf_counter() - t0) * 1e3
         self.mode = decision.mode.value
+        self.surprised = self.surprises.surprised(float(decision.info.get("plan_t0", math.nan)), snap.t)
         return decision, plan_ms
 
     def _record(self, decision: Decision | None, plan_ms: float) -> None:
@@ -176,7 +181,10 @@ class _Episode:
             collision_with=",".join(np.asarray(snap.others.ids)[hit]) if hit.any() else "",
             sumo_collision=bool(snap.sumo_collisions), replanned=replanned,
             nodes_expanded=int(decision.info.get("nodes_expanded", 0)) if decision else 0,
-            plan=decision.plan.ravel().tolist() if replanned else []))
+            plan=decision.plan.ravel().tolist() if replanned else [],
+            verify_failed=bool(decision.info.get("verify_failed", False)) if decision else False,
+            plan_t0=float(decision.info.get("plan_t0", math.nan)) if decision else math.nan,
+            surprised=self.surprised if decision else True))
 
     def _advance(self) -> None:
         """Spawn the pursuers due, step SUMO with the ego's next state, sense, and bring the

@@ -51,6 +51,10 @@ def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s:
         "plan_ms_p95": float(np.percentile(plan_ms, 95)) if len(plan_ms) else float("nan"),
         "plan_ms_max": float(np.max(plan_ms)) if len(plan_ms) else float("nan"),
     }
+    if "verify_failed" in trace:
+        out["plan_verify_failures"] = int(trace["verify_failed"].to_numpy(dtype=bool).sum())
+        out["closed_loop_unforeseen_ticks"] = int(np.sum((mode == "closed_loop")
+                                                         & ~trace["surprised"].to_numpy(dtype=bool)))
     if "replanned" in trace:
         rp = plan_ms[trace["replanned"].to_numpy(dtype=bool)]
         out["replans"] = int(len(rp))

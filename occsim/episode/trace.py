@@ -36,6 +36,13 @@ class TraceRow:
         nodes_expanded: search nodes expanded at this tick (0 when it did not search).
         plan: on replanning ticks the new plan flattened as t [s], s [m], l [m], v_lon [m/s],
             v_lat [m/s] per waypoint; otherwise empty.
+        verify_failed: OpenLoop gave its plan up at this tick (its next state failed
+            verification, or it had none), switching to ClosedLoop.
+        plan_t0: when the plan in force was made [s] (in ClosedLoop: the plan given up; NaN
+            for a planner without a mode machine, or before any plan).
+        surprised: something unforeseen happened after ``plan_t0`` up to ``t``: a first
+            detection, a detected vehicle lost, or an obstacle off its constant-speed
+            prediction (``episode/consistency.py``); True when ``plan_t0`` is NaN.
     """
 
     t: float
@@ -60,6 +67,9 @@ class TraceRow:
     replanned: bool
     nodes_expanded: int
     plan: list[float]
+    verify_failed: bool
+    plan_t0: float
+    surprised: bool
 
 
 #: the columns of ``trace.parquet``, in order

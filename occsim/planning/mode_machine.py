@@ -38,6 +38,8 @@ class ModeMachinePlanner(Planner):
         self.last_info: dict = {}
         # the escape manoeuvre committed to in ClosedLoop and the state it started from
         self.escape: tuple[Manoeuvre, EgoState] | None = None
+        # when the plan in force (or, in ClosedLoop, the plan given up) was made [s]
+        self.plan_t0 = float("nan")
 
     def _previous_actions(self, obs: Observation) -> list[tuple[float, float]] | None:
         return remaining_actions(self.plan, obs.t)
@@ -75,7 +77,11 @@ class ModeMachinePlanner(Planner):
         return nxt, a_lon, a_lat, safe
 
     def tick(self, obs: Observation, dt: float) -> Decision:
-        info: dict = {}
+        """One tick of Algorithm 1. ``info`` carries ``plan_t0`` (when the plan in force was
+        made; in ClosedLoop, the plan it gave up; NaN before any) and ``verify_failed``
+        (OpenLoop had to give its plan up this tick: the next state failed verification or
+        the plan had no next state), for the plan-consistency figures (DESIGN §6.1)."""
+        info: dict = {"verify_failed": False}
         if self.mode is Mode.OPEN_LOOP:
             if obs.t >= self.t_replan - 1e-9 or self.plan is None:
                 new = self.play_open_loop(obs)
@@ -83,14 +89,19 @@ class ModeMachinePlanner(Planner):
                 if new is not None and len(new) > 0:
                     self.plan = new
                 self.t_replan = obs.t + self.ctx.lattice.step_s
+            if self.plan is not None:
+                self.plan_t0 = self.plan.t0
             step = follow(self.plan, obs.ego, dt, self.ctx.speed_limit(obs.ego.s)) if self.plan else None
             if step is not None and self.verify(obs, step[0]):
                 nxt, a_lon, a_lat = step
+                info["plan_t0"] = self.plan_t0
                 return Decision(next_state=nxt, a_lon=a_lon, a_lat=a_lat, mode=Mode.OPEN_LOOP,
                                 plan=self.plan.waypoints(), info=info)
+            info["verify_failed"] = True
             self.mode = Mode.CLOSED_LOOP
             self.plan = None
             self.escape = None
+        info["plan_t0"] = self.plan_t0
         nxt, a_lon, a_lat, safe = self._closed_loop(obs, dt)
         info["closed_loop_safe"] = safe
         if inv_safe_state(nxt, obs.obstacles, self.ctx.game):

@@ -88,6 +88,10 @@ def _group_row(g: pd.DataFrame, plan: str) -> dict:
             row[name] = float(_truthy(ok[col])[known].mean())
         else:
             row[name] = float("nan")
+    # plan consistency (DESIGN §6.1): totals over the ok runs (missing in older tables)
+    for col in ("closed_loop_unforeseen_ticks", "plan_verify_failures"):
+        row[col] = (int(np.nansum(ok[col].to_numpy(dtype=float)))
+                    if n and col in ok and ok[col].notna().any() else float("nan"))
     row["speed_at_crest_mps"] = _nanmean(ok["speed_at_crest_mps"]) if n and "speed_at_crest_mps" in ok else float("nan")
     row["max_lateral_m"] = _nanmean(ok["max_lateral_m"]) if n and "max_lateral_m" in ok else float("nan")
     row["error"] = str(errors.iloc[0]) if len(errors) else ""

@@ -99,8 +99,48 @@ def naive_collision_finding(summary: pd.DataFrame) -> Finding:
     return Finding("all", "naive collides in adversarial runs", hits > 0, f"{hits} collisions in {n} runs")
 
 
-def findings_frame(summary: pd.DataFrame) -> pd.DataFrame:
-    items = check_findings(summary) + [naive_collision_finding(summary)]
+#: the scenarios whose hybrid runs must meet the line-of-sight figures (issue 19)
+SIGHT_SCENARIOS = ("summit", "summit_obstacle")
+#: the lowest speed over the crest, as a share of the bound's lowest, that the hybrid keeps
+SIGHT_RATIO_MIN = 0.85
+#: the hardest braking [m/s^2] the hybrid may use before a hidden vehicle is seen
+COMFORT_DECEL = 4.0
+
+
+def sight_findings(sight: pd.DataFrame | None) -> list[Finding]:
+    """The hybrid against the line-of-sight stopping bound (``reporting/sight_bound.py``),
+    on the ticks before a hidden vehicle is first seen: slow enough (never above the bound),
+    not needlessly slow (lowest speed over the crest), by plan (braking no harder than
+    ``COMFORT_DECEL``, no plan given up with nothing unforeseen)."""
+    out: list[Finding] = []
+    if sight is None or not len(sight):
+        return out
+    for scenario in SIGHT_SCENARIOS:
+        rows = sight[(sight["scenario"] == scenario) & (sight["planner"] == "hybrid")]
+        if not len(rows):
+            continue
+        ratio, excess = float(rows["ratio"].min()), float(rows["max_excess_mps"].max())
+        decel = float(rows["max_decel_mps2"].max())
+        unforeseen = float(rows["unforeseen_before_seen"].max())
+        failures = float(rows["verify_failures_before_seen"].max())
+        out += [
+            Finding(scenario, f"hybrid's lowest speed over the crest is at least {SIGHT_RATIO_MIN} of the "
+                    "line-of-sight bound's", ratio >= SIGHT_RATIO_MIN,
+                    f"{float(rows['lowest_speed_mps'].min()):.2f} of {float(rows['bound_lowest_mps'].min()):.2f} "
+                    f"m/s: {ratio:.3f}"),
+            Finding(scenario, "hybrid is never above the line-of-sight bound", excess <= 1e-6,
+                    f"largest excess {excess:.2f} m/s"),
+            Finding(scenario, f"hybrid brakes no harder than {COMFORT_DECEL:g} m/s^2 until a hidden vehicle "
+                    "is seen", decel <= COMFORT_DECEL + 1e-9, f"hardest {decel:.2f} m/s^2"),
+            Finding(scenario, "hybrid gives no plan up and spends no ClosedLoop tick with nothing unforeseen "
+                    "until a hidden vehicle is seen", unforeseen == 0 and failures == 0,
+                    f"{int(failures)} verification failures, {int(unforeseen)} unforeseen ClosedLoop ticks"),
+        ]
+    return out
+
+
+def findings_frame(summary: pd.DataFrame, sight: pd.DataFrame | None = None) -> pd.DataFrame:
+    items = check_findings(summary) + sight_findings(sight) + [naive_collision_finding(summary)]
     return pd.DataFrame([{"scenario": f.scenario, "claim": f.claim,
                           "holds": "pending" if f.holds is None else ("yes" if f.holds else "NO"),
                           "evidence": f.evidence} for f in items])

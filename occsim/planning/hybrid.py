@@ -94,7 +94,7 @@ class HybridPlanner(ModeMachinePlanner):
         res = search(obs.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      partial(lane_penalties, ctx), root_payload=_NodeSets(obs.hidden),
                      max_expansions=self.max_expansions, max_checks=self.max_checks,
-                     seeds=planning_seeds(ctx, obs, self._previous_actions(obs)),
+                     seeds=planning_seeds(ctx, obs, self._previous_actions(obs), slow_then_go=True),
                      tail_room=leader_room(ctx, obs), v_cap_many=ctx.speed_limits)
         self.last_info = res.info()
         return Plan.from_search(res, dt)

@@ -162,14 +162,17 @@ def lane_centres(ctx: PlanningContext, s: float) -> list[float]:
     return [float(cross.centre[i, b]) for b in range(int(cross.n_band[i]))]
 
 
-def planning_seeds(ctx: PlanningContext, obs: Observation, previous: Actions | None) -> list[Actions]:
+def planning_seeds(ctx: PlanningContext, obs: Observation, previous: Actions | None,
+                   slow_then_go: bool = False) -> list[Actions]:
+    """Every seed family for a search from ``obs``; ``slow_then_go`` adds
+    :func:`slow_then_go_seeds` (the hybrid's active perception along the road), except behind
+    an observed vehicle ahead in the ego's lane, where accelerating phases are futile."""
     spec = ctx.lattice
     ego = obs.ego
     centres = lane_centres(ctx, ego.s)
     others = [c for c in centres if abs(c - ego.l) > 1.0]
-    # accelerating phases are futile behind an observed vehicle ahead in the ego's lane
-    clear_ahead = math.isinf(leader_room(ctx, obs)(ego))
+    go = slow_then_go and math.isinf(leader_room(ctx, obs)(ego))
     return (constant_seeds(spec, previous)
-            + (slow_then_go_seeds(ego, spec, ctx.speed_limit) if clear_ahead else [])
+            + (slow_then_go_seeds(ego, spec, ctx.speed_limit) if go else [])
             + lateral_seeds(ego, spec, centres, (4.0, 0.0, -4.0), ctx.speed_limit)
             + edge_out_seeds(ego, spec, others, ctx.speed_limit))

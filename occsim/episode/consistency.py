@@ -49,7 +49,7 @@ class SurpriseLog:
         ``t0`` is unknown (NaN: no plan was ever made, nothing to have foreseen it)."""
         if not math.isfinite(t0):
             return True
-        if any(e > t0 + 1e-9 for e in self._events):
+        if any(t0 + 1e-9 < e <= t + 1e-9 for e in self._events):
             return True
         then = self._obstacles.get(self._key(t0))
         now = self._obstacles.get(self._key(t))

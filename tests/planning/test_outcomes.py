@@ -4,18 +4,25 @@ Each (scenario, planner) episode runs once per session and the tests read its su
 fields a user reads in ``summary.json``.
 """
 
+import math
 from functools import lru_cache
 
+import numpy as np
 import pytest
 
 from occsim.episode.loop import run_episode
 from occsim.planning.base import PlannerKind
+from occsim.reporting.sight_bound import scenario_bound, sight_row
 from occsim.scenarios.loader import load_scenario
 
 
 @lru_cache(maxsize=None)
+def episode(scenario: str, planner: str, overrides: tuple[str, ...] = ()):
+    return run_episode(load_scenario(scenario, overrides), PlannerKind(planner))
+
+
 def outcome(scenario: str, planner: str, overrides: tuple[str, ...] = ()) -> dict:
-    return run_episode(load_scenario(scenario, overrides), PlannerKind(planner)).summary
+    return episode(scenario, planner, overrides).summary
 
 
 SAFE = ["hybrid", "baseline"]
@@ -88,3 +95,59 @@ def test_naive_planner_is_caught_colliding():
     """Treating unseen space as empty must fail somewhere the safe planners do not."""
     collided = [sc for sc in ("summit_obstacle", "junction_yield", "overtake_abort") if outcome(sc, "naive")["collided"]]
     assert collided
+
+
+# ------------------------------------------------------------ plans that hold (issue 19)
+
+def _before_first_sighting(res):
+    seen = res.summary["pursuer_detected_time_s"]
+    t = res.trace["t"].to_numpy()
+    return t < seen - 1e-9 if seen is not None and not math.isnan(seen) else np.ones(len(t), dtype=bool)
+
+
+@pytest.mark.parametrize("scenario", ["summit", "summit_obstacle"])
+def test_summit_hybrid_slows_by_plan_to_the_line_of_sight_bound(scenario):
+    """Until the stopped car (if any) is seen, the only occluder is the road's elevation: every
+    plan holds (no verification failure, no ClosedLoop), braking stays within 4 m/s^2, and the
+    speed profile follows the line-of-sight stopping bound of the network's 3-D lane shape:
+    never above it, and its lowest speed over the crest at least 0.85 of the bound's."""
+    res = episode(scenario, "hybrid")
+    bound = scenario_bound(load_scenario(scenario))
+    row = sight_row(res.trace, res.summary, bound, float(bound.speed_mps.max()))
+    assert 13.3 < row["bound_lowest_mps"] < 13.6
+    assert row["verify_failures_before_seen"] == 0 and row["unforeseen_before_seen"] == 0
+    before = _before_first_sighting(res)
+    assert (res.trace["mode"].to_numpy()[before] == "open_loop").all()
+    assert row["max_decel_mps2"] <= 4.0 + 1e-9
+    assert row["max_excess_mps"] <= 1e-6
+    assert row["ratio"] >= 0.85, row
+    if scenario == "summit_obstacle":
+        assert row["until_s"] < 15.0  # the car is seen, past the crest
+
+
+def test_summit_hybrid_plans_hold_for_the_whole_run():
+    s = outcome("summit", "hybrid")
+    assert s["closed_loop_ticks"] == 0 and s["plan_verify_failures"] == 0 and s["closed_loop_unforeseen_ticks"] == 0
+    assert s["mode_switches"] == 0
+
+
+@pytest.mark.xfail(strict=True, reason="stopped behind the car 29 m past the crest, the ego cannot see back over "
+                                       "the crest: the hidden set lets a 30 m/s follower appear just behind it, "
+                                       "too close to brake for a standing ego (the game's follower brakes only "
+                                       "from now, not from when the ego entered its lane), so no lattice plan "
+                                       "passes PlanSafe and each tick falls back to ClosedLoop with nothing new "
+                                       "seen: a matter of the follower rule / the safe set, not of the planner")
+def test_summit_obstacle_hybrid_plans_hold_after_the_car_is_seen():
+    assert outcome("summit_obstacle", "hybrid")["closed_loop_unforeseen_ticks"] == 0
+
+
+@pytest.mark.parametrize("scenario", ["junction_pass", "junction_yield", "overtake_complete", "overtake_abort"])
+def test_static_occluders_hybrid_plans_hold_until_a_detection(scenario):
+    """Parked trucks, buildings and a truck at constant speed: no plan is given up and no tick
+    is ClosedLoop before the pursuer is first seen (and, today, none after it either)."""
+    res = episode(scenario, "hybrid")
+    before = _before_first_sighting(res)
+    assert before.sum() > 10
+    assert not res.trace["verify_failed"].to_numpy(dtype=bool)[before].any()
+    assert (res.trace["mode"].to_numpy()[before] == "open_loop").all()
+    assert res.summary["closed_loop_unforeseen_ticks"] == 0

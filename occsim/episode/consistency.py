@@ -45,10 +45,13 @@ class SurpriseLog:
         self._obstacles[self._key(t)] = obstacles
 
     def surprised(self, t0: float, t: float) -> bool:
-        """Whether something unforeseen happened after ``t0`` up to ``t`` [s]. True when
-        ``t0`` is unknown (NaN: no plan was ever made, nothing to have foreseen it)."""
+        """Whether something unforeseen happened after ``t0`` up to ``t`` [s]. With no plan
+        ever made (``t0`` NaN) the question is asked since the first tick recorded: a
+        planner that never had a plan has nothing new to blame in a static scene."""
         if not math.isfinite(t0):
-            return True
+            if not self._obstacles:
+                return False
+            t0 = min(self._obstacles)
         if any(t0 + 1e-9 < e <= t + 1e-9 for e in self._events):
             return True
         then = self._obstacles.get(self._key(t0))

@@ -42,7 +42,8 @@ class TraceRow:
             for a planner without a mode machine, or before any plan).
         surprised: something unforeseen happened after ``plan_t0`` up to ``t``: a first
             detection, a detected vehicle lost, or an obstacle off its constant-speed
-            prediction (``episode/consistency.py``); True when ``plan_t0`` is NaN.
+            prediction (``episode/consistency.py``); asked since the first tick when
+            ``plan_t0`` is NaN.
     """
 
     t: float

@@ -43,7 +43,9 @@ def test_surprises_since_a_plan():
     assert not log.surprised(0.0, 0.3)
     assert log.surprised(0.0, 0.4) and log.surprised(0.2, 0.5)
     assert not log.surprised(0.4, 0.5)  # a plan made with b in view knew of it
-    assert log.surprised(math.nan, 0.5)
+    assert log.surprised(math.nan, 0.5)      # no plan: asked since the first tick
+    assert not log.surprised(math.nan, 0.3)
+    assert not SurpriseLog().surprised(math.nan, 0.0)
 
 
 def test_detections_at_the_start_are_not_surprises_and_losses_are():

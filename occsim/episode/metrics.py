@@ -71,6 +71,10 @@ def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s:
         "plan_ms_max": float(np.max(plan_ms)) if len(plan_ms) else float("nan"),
         "max_standstill_s": max_standstill(t, v, ~np.maximum.accumulate(goal_mask)) if len(t) else 0.0,
     }
+    if "verify_failed" in trace:
+        out["plan_verify_failures"] = int(trace["verify_failed"].to_numpy(dtype=bool).sum())
+        out["closed_loop_unforeseen_ticks"] = int(np.sum((mode == "closed_loop")
+                                                         & ~trace["surprised"].to_numpy(dtype=bool)))
     if "replanned" in trace:
         rp = plan_ms[trace["replanned"].to_numpy(dtype=bool)]
         out["replans"] = int(len(rp))

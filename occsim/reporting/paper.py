@@ -109,7 +109,7 @@ def sight_bounds(experiment: Experiment, runs: pd.DataFrame, out_dir: Path) -> t
     picked: dict[str, dict[str, tuple[pd.DataFrame, float]]] = {}
     bounds: dict[str, object] = {}
     for spec in sorted(experiment.runs, key=lambda r: r.seed):
-        if (not spec.scenario.startswith(SIGHT_FAMILIES) or spec.planner.value == "naive"
+        if (not spec.scenario.startswith(SIGHT_FAMILIES) or spec.planner == "naive"
                 or spec.run_id not in ok.index or not trace_path(out_dir, spec.run_id).exists()):
             continue
         if spec.scenario not in bounds:
@@ -118,10 +118,10 @@ def sight_bounds(experiment: Experiment, runs: pd.DataFrame, out_dir: Path) -> t
         bound, sc = bounds[spec.scenario]
         trace = pd.read_parquet(trace_path(out_dir, spec.run_id))
         summary = {k: (None if isinstance(v, float) and pd.isna(v) else v) for k, v in ok.loc[spec.run_id].items()}
-        summary.update(scenario=spec.scenario, planner=spec.planner.value, seed=spec.seed)
+        summary.update(scenario=spec.scenario, planner=spec.planner, seed=spec.seed)
         row = sight_row(trace, summary, bound, float(bound.speed_mps.max()))
         rows.append(row)
-        picked.setdefault(spec.scenario, {}).setdefault(spec.planner.value, (trace, row["until_s"]))
+        picked.setdefault(spec.scenario, {}).setdefault(spec.planner, (trace, row["until_s"]))
     for scenario, traces in picked.items():
         paths.append(sight_figure({p: tr for p, (tr, _) in traces.items()}, bounds[scenario][0],
                                   f"{scenario}: speed against the line-of-sight stopping bound",

@@ -61,6 +61,10 @@ def test_junction_early_pursuer_hybrid_stops_for_it():
     assert s["stopped_before_junction"] is True and s["pursuer_detected_time_s"] >= 0.0  # NaN if never seen
 
 
+@pytest.mark.xfail(strict=True, reason="the paper's geometry (the late variant's trucks): from its creep stop line, "
+                                       "at the junction area's edge where the cross traffic's right turn into the "
+                                       "stem begins, the ego sees about 20 m of the near lane past the trucks, and "
+                                       "crossing from rest is provable only with about 40 m in view, so it waits")
 def test_junction_early_pursuer_hybrid_then_proceeds():
     s = outcome("junction_yield", "hybrid")
     assert s["goal_reached"] and not s["collided"]

@@ -18,9 +18,8 @@ def test_every_paper_scenario_has_a_traffic_variant():
 def test_extends_inherits_and_replaces_lists():
     base, early = load_scenario("junction_pass"), load_scenario("junction_yield")
     assert early.ego == base.ego and early.sensor == base.sensor and early.net_file == base.net_file
-    # lists given again replace the base's whole list (two trucks further back, one pursuer)
-    assert [p.pos_m for p in early.parked] == [150.0, 135.0] != [p.pos_m for p in base.parked]
-    assert all(p.length_m == q.length_m for p, q in zip(early.parked, base.parked))
+    # a list not given again is inherited whole (the same trucks), one given replaces it
+    assert early.parked == base.parked and len(early.parked) == 2
     assert len(early.pursuers) == 1 and early.pursuers[0].pos_m != base.pursuers[0].pos_m
     assert early.name == "junction_yield" and early.variant == "pursuer appears early"
     traffic = load_scenario("junction_yield_traffic")

@@ -65,9 +65,9 @@ def test_run_episode_takes_a_planner_class():
     assert trace["s"].iloc[-1] - trace["s"].iloc[0] == pytest.approx(3.0 * start)
 
     def local_class():
-        class Inner(HoldSpeed):
-            pass
-        return Inner
+        # a subclass made inside a function: its qualified name says so, and no worker
+        # process could import it
+        return type("Inner", (HoldSpeed,), {"__qualname__": "local_class.<locals>.Inner"})
 
     with pytest.raises(OccsimInputError, match="defined inside a function"):
         occsim.run_episode(sc, local_class())

@@ -136,6 +136,11 @@ class SafeSetTable:
             a junction it may only stop by braking to rest; see ``kernels.rollout``).
         run_end: (n_s, n_l) path arc length where the run of valid cells ahead ends [m].
         slot: (n_s, n_l) own-lane slot of the cell (-1 where not valid).
+        creep_end: (n_s, n_l) for a cell in an own lane whose footprints are clear of every foe
+            area: path arc length where that run of foe-clear cells ahead ends, the creep stop
+            line of the next conflict [m]; inf for every other cell (on or past a foe lane,
+            off the own lanes). Not part of Ω: the planners' search uses it to value a plan's
+            end (``planning.clearance.creep_room``).
         margin: extra clearance to lane edges and junctions beyond the cell inflation [m].
     """
 
@@ -143,6 +148,7 @@ class SafeSetTable:
     enter: np.ndarray
     run_end: np.ndarray
     slot: np.ndarray
+    creep_end: np.ndarray
     margin: float
 
     @staticmethod
@@ -196,22 +202,32 @@ class SafeSetTable:
             ok = shapely.within(feet, area) & clear & entry_ok
             valid[ii[ok], jj[ok]] = 1
             slot[ii[ok], jj[ok]] = b
-        run_end = np.zeros((grid.n_s, grid.n_l))
         upper = grid.s0 + (np.arange(grid.n_s) + 1) * grid.ds
-        for i in range(grid.n_s - 1, -1, -1):
-            if i + 1 < grid.n_s:
-                cont = np.where(valid[i + 1] == 1, run_end[i + 1], upper[i])
-            else:
-                cont = np.full(grid.n_l, upper[i])
-            run_end[i] = np.where(valid[i] == 1, cont, 0.0)
+        run_end = _run_ends(valid == 1, upper, 0.0)
+        foe_clear = np.zeros((grid.n_s, grid.n_l), dtype=bool)
+        foe_clear[ii[clear], jj[clear]] = True
+        creep_end = _run_ends(foe_clear, upper, np.inf)
         enter = valid.copy()
         junctions = [shapely.Polygon(p) for p in net.junction_shapes.values()]
         if junctions:
             inside = shapely.intersects(feet, unary_union(junctions))
             enter[ii[inside], jj[inside]] = 0
-        for a in (valid, enter, run_end, slot):
+        for a in (valid, enter, run_end, slot, creep_end):
             a.setflags(write=False)
-        return SafeSetTable(valid=valid, enter=enter, run_end=run_end, slot=slot, margin=margin)
+        return SafeSetTable(valid=valid, enter=enter, run_end=run_end, slot=slot, creep_end=creep_end, margin=margin)
+
+
+def _run_ends(mask: np.ndarray, upper: np.ndarray, outside: float) -> np.ndarray:
+    """(n_s, n_l): for a cell of ``mask``, the upper edge [m] of the last cell of the contiguous
+    run of ``mask`` cells ahead of it (same lateral column); ``outside`` elsewhere."""
+    n_s, n_l = mask.shape
+    out = np.full((n_s, n_l), outside)
+    cont = np.full(n_l, upper[-1])
+    for i in range(n_s - 1, -1, -1):
+        if i + 1 < n_s:
+            cont = np.where(mask[i + 1], out[i + 1], upper[i])
+        out[i] = np.where(mask[i], cont, outside)
+    return out
 
 
 def own_junctions(net: RoadNetwork, lanes: list[str]) -> list:

@@ -86,7 +86,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
            max_expansions: int = 4000, max_checks: int = 100000,
            seeds: list[list[tuple[float, float]]] | None = None,
            tail_room: Callable[[EgoState], float] | None = None,
-           v_cap_many: Callable[[np.ndarray], np.ndarray] | None = None) -> SearchResult:
+           v_cap_many: Callable[[np.ndarray], np.ndarray] | None = None,
+           stop_line: Callable[[EgoState], float] | None = None) -> SearchResult:
     """Find the plan of ``spec.horizon_steps`` edges with the least cost.
 
     ``accept(parent, child_state, action)`` decides whether a child is admissible (collision
@@ -113,9 +114,34 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
 
     ``v_cap_many(s)``: ``v_cap`` for an array of arc lengths (the seeds' caps come from it
     when given; it must agree with ``v_cap`` element by element).
+
+    ``stop_line(final_state)``: the room [m] to the next place where the ego may have to stop
+    (the creep stop line of a junction) when past it nothing is known yet. It caps the tail's
+    credit too, and where it binds a plan also pays ``ARRIVAL_COST`` per second that it still
+    needs to get there: all plans that can reach the line within the tail would otherwise be
+    worth the same, and a plan that waits and then accelerates (never carried out, since the
+    next replan waits again) would win as often as one that moves now (``tail_cost``).
     """
     return _Search(root, spec, actions, v_cap, a_max, accept, penalty, root_payload, max_expansions,
-                   max_checks, tail_room, v_cap_many).run(seeds)
+                   max_checks, tail_room, v_cap_many, stop_line).run(seeds)
+
+
+#: Cost [m per s] of the time a plan still needs, past its horizon, to reach a stop line that
+#: caps its tail (``search``'s ``stop_line``): small, so that it orders plans of equal progress
+#: rather than trading progress for arrival.
+ARRIVAL_COST = 0.5
+
+
+def time_to_cover(d: float, v0: float, v_cap: float, a_max: float) -> float:
+    """Least time to cover ``d`` metres from speed v0, accelerating at a_max up to v_cap [s]."""
+    if d <= 0.0:
+        return 0.0
+    v0 = min(v0, v_cap)
+    t_acc = (v_cap - v0) / a_max
+    d_acc = v0 * t_acc + 0.5 * a_max * t_acc ** 2
+    if d >= d_acc:
+        return t_acc + (d - d_acc) / v_cap
+    return (-v0 + (v0 * v0 + 2.0 * a_max * d) ** 0.5) / a_max
 
 
 class _Search:
@@ -123,10 +149,11 @@ class _Search:
     and its incumbent (the best complete plan so far, whose cost ``bound`` prunes the rest)."""
 
     def __init__(self, root, spec, actions, v_cap, a_max, accept, penalty, root_payload, max_expansions,
-                 max_checks, tail_room, v_cap_many):
+                 max_checks, tail_room, v_cap_many, stop_line=None):
         self.t0 = time.perf_counter()
         self.root, self.spec, self.actions, self.a_max = root, spec, actions, a_max
         self.v_cap, self.v_cap_many, self.accept, self.penalty, self.tail_room = v_cap, v_cap_many, accept, penalty, tail_room
+        self.stop_line = stop_line
         self.max_expansions, self.max_checks = max_expansions, max_checks
         self.dt = spec.step_s
         self.n_steps = spec.horizon_steps
@@ -155,6 +182,11 @@ class _Search:
         reach = max_progress(child.v_lon, self.cap_root, self.a_max, self.tail)
         if self.tail_room is not None:
             reach = min(reach, self.tail_room(child))
+        if self.stop_line is not None:
+            line = self.stop_line(child)
+            if line < reach:
+                return (self.cap_root * self.tail - line
+                        + ARRIVAL_COST * time_to_cover(line, child.v_lon, self.cap_root, self.a_max))
         return self.cap_root * self.tail - reach
 
     def seed_plans(self, seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:

@@ -13,7 +13,7 @@ from occsim.game.ego import EgoState
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Decision, Mode, Observation, Planner, PlannerKind, integrate
-from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room
+from occsim.planning.clearance import EdgeChecker, lane_penalties, creep_room, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.plan import Plan, follow
 
@@ -46,7 +46,8 @@ class NaivePlanner(Planner):
                      partial(lane_penalties, ctx), max_expansions=self.max_expansions,
                      max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, obs, self._previous_actions(obs)),
-                     tail_room=leader_room(ctx, edges.obs), v_cap_many=ctx.speed_limits)
+                     tail_room=leader_room(ctx, edges.obs), v_cap_many=ctx.speed_limits,
+                     stop_line=creep_room(ctx))
         self.last_info = res.info()
         return Plan.from_search(res, ctx.lattice.step_s)
 

@@ -168,6 +168,36 @@ def test_the_four_way_example_is_the_user_s_junction_built_from_its_committed_so
         assert (again.folder / f"four_way{suffix}").read_text() == (FOUR_WAY / f"four_way{suffix}").read_text()
 
 
+def test_four_way_example_hybrid_reaches_the_goal_within_30_s():
+    """Issue 17's "must show": no vehicle coming, the hybrid (front-bumper sensor, as the TOML
+    states) reaches the goal 80 m past the junction within 30 s, without a collision."""
+    sc = load_scenario_values(str(FOUR_WAY / "four_way.toml"), (("duration_s", 30.0),))
+    assert sc.sensor.offset_m == 2.25
+    summary = run_episode(sc, PlannerKind.HYBRID).summary
+    assert summary["goal_reached"] and not summary["collided"]
+    assert summary["time_to_goal_s"] <= 30.0
+
+
+def test_four_way_with_the_sensor_at_the_centre_the_hybrid_creeps_up_to_its_creep_line():
+    """With the sensor at the footprint centre no crossing is provable from the creep line (the
+    README's measured reason), but the hybrid must still get there: it once stood 7.5 m short
+    of it, because plans that waited and then accelerated were worth more than creeping (their
+    final speed, credited past the horizon) and were replanned before they ever moved."""
+    from occsim.game.context import GameContext
+
+    sc = load_scenario_values(str(FOUR_WAY / "four_way.toml"), (("duration_s", 20.0), ("sensor.offset_m", 0.0)))
+    res = run_episode(sc, PlannerKind.HYBRID)
+    net = load_network(sc.net_file)
+    ctx = GameContext.build(net, build_route(net, sc.ego.route))
+    i, j, _ = ctx.grid.cell(sc.ego.start_s, 0.0)
+    line = float(ctx.safe.creep_end[i, j])          # the last centre position clear of every foe lane
+    entry = float(build_route(net, sc.ego.route).lane_start_s[1])
+    assert entry - 3.0 < line < entry               # short of the junction area's edge by the right turn's bulge
+    s_end = float(res.trace["s"].iloc[-1])
+    assert not res.summary["collided"] and res.trace["v_lon"].iloc[-1] < 0.1
+    assert line - 1.5 <= s_end <= line
+
+
 # -- the two properties, with real SUMO --------------------------------------------------------
 # CI-sized: the ego starts 40 m before its incoming lane's end at 10 m/s and its goal is 20 m
 # past the exit (the generated scenarios' 100 m / 80 m only lengthen the straight parts).
@@ -282,3 +312,4 @@ def test_against_pursuers_drawn_from_the_hidden_set_hybrid_and_baseline_never_co
     # the pursuers do come near: most pass within sensor range, some close to the ego
     gaps = np.array([s["min_gap_to_pursuer_m"] for *_, s in safety_runs], dtype=float)
     assert np.isfinite(gaps).mean() >= 0.8 and np.nanmin(gaps) < 10.0
+

@@ -118,3 +118,24 @@ def test_bad_input_beside_a_family_fails_before_the_junctions_are_built(tmp_path
     with pytest.raises(OccsimInputError, match="nowhere_0"):
         run_with_search(config, tmp_path / "out", ProcessRunner(1), progress=False)
     assert not (tmp_path / "out").exists()
+
+
+def test_on_the_shipped_family_s_sixth_junction_the_naive_planner_is_caught_and_the_safe_ones_are_not(tmp_path):
+    """Junction 5 of the shipped generated family (4 arms, the ego's road of 2 lanes), its first
+    10 samples as the shipped campaign draws them: treating unseen space as empty, the naive
+    planner crosses into a pursuer (sample 3, a max-speed car from the north arm); the hybrid
+    and the baseline, on the same samples, never collide. The generated family's pursuers are
+    therefore a real test of the safe planners, not only harmless traffic."""
+    shipped = load_campaign(CAMPAIGN_TOML)
+    body = "\n".join([
+        "episodes = 10", 'planners = ["hybrid", "baseline", "naive"]', f"seed = {shipped.seed}", "[generated]",
+        "count = 1", "seed = 5", f"duration_s = {shipped.generated.duration_s}",
+        f"spawn_time_s = {list(shipped.generated.spawn_time_s)}", f"speed_frac = {list(shipped.generated.speed_frac)}",
+        f"trigger_s = {list(shipped.generated.trigger_s)}", f"pos_frac = {list(shipped.generated.pos_frac)}"])
+    with ProcessRunner(2) as runner:
+        table = run_campaign(_load(tmp_path, body), tmp_path / "out", runner, progress=False).table
+    assert len(table) == 30 and (table["status"] == "ok").all(), table["error"].tolist()
+    assert (table["pursuer_admissible"] == True).all()  # noqa: E712
+    collided = table.groupby("planner")["collided"].sum()
+    assert collided["naive"] >= 1
+    assert collided["hybrid"] == 0 and collided["baseline"] == 0

@@ -136,11 +136,12 @@ class SafeSetTable:
             a junction it may only stop by braking to rest; see ``kernels.rollout``).
         run_end: (n_s, n_l) path arc length where the run of valid cells ahead ends [m].
         slot: (n_s, n_l) own-lane slot of the cell (-1 where not valid).
-        creep_end: (n_s, n_l) for a cell in an own lane whose footprints are clear of every foe
-            area: path arc length where that run of foe-clear cells ahead ends, the creep stop
-            line of the next conflict [m]; inf for every other cell (on or past a foe lane,
-            off the own lanes). Not part of Ω: the planners' search uses it to value a plan's
-            end (``planning.clearance.creep_room``).
+        creep_end: (n_s,) for an s-cell where the ego centred on the route's lane (l = 0) is
+            clear of every foe area: path arc length where that run of clear cells ahead ends,
+            the creep stop line of the next conflict [m]; inf on or past a foe lane and where
+            no conflict follows. One value per s-cell, whatever the lateral offset, so that no
+            lateral move changes it. Not part of Ω: the planners' search uses it to value a
+            plan's end (``planning.clearance.creep_room``).
         margin: extra clearance to lane edges and junctions beyond the cell inflation [m].
     """
 
@@ -204,9 +205,14 @@ class SafeSetTable:
             slot[ii[ok], jj[ok]] = b
         upper = grid.s0 + (np.arange(grid.n_s) + 1) * grid.ds
         run_end = _run_ends(valid == 1, upper, 0.0)
-        foe_clear = np.zeros((grid.n_s, grid.n_l), dtype=bool)
-        foe_clear[ii[clear], jj[clear]] = True
-        creep_end = _run_ends(foe_clear, upper, np.inf)
+        # the route lane's centre column; a cell there that is no candidate (a lane narrower
+        # than the ego) counts as clear, so that it never lifts the cap
+        j0 = int(np.clip(np.floor(-grid.l0 / grid.dl), 0, grid.n_l - 1))
+        centre_clear = ~cand[:, j0]
+        on = jj == j0
+        centre_clear[ii[on]] = clear[on]
+        creep_end = _run_ends(centre_clear[:, None], upper, np.inf)[:, 0]
+        creep_end[creep_end >= upper[-1]] = np.inf
         enter = valid.copy()
         junctions = [shapely.Polygon(p) for p in net.junction_shapes.values()]
         if junctions:

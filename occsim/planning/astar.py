@@ -116,32 +116,40 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     when given; it must agree with ``v_cap`` element by element).
 
     ``stop_line(final_state)``: the room [m] to the next place where the ego may have to stop
-    (the creep stop line of a junction) when past it nothing is known yet. It caps the tail's
-    credit too, and where it binds a plan also pays ``ARRIVAL_COST`` per second that it still
-    needs to get there: all plans that can reach the line within the tail would otherwise be
-    worth the same, and a plan that waits and then accelerates (never carried out, since the
-    next replan waits again) would win as often as one that moves now (``tail_cost``).
+    (the creep stop line of a junction; inf past it or where there is none), since past it
+    nothing is known yet. It caps the tail's credit too, and a plan also pays ``ARRIVAL_COST``
+    per second it would still need to come to rest there (``time_to_stop_at``; at most ``tail_s``, so that the term is
+    continuous where the cap starts to bind and vanishes at the line): all plans that can reach
+    the line within the tail would otherwise be worth the same progress, and a plan that waits
+    and then accelerates (never carried out, since the next replan waits again) would win as
+    often as one that moves now (``tail_cost``).
     """
     return _Search(root, spec, actions, v_cap, a_max, accept, penalty, root_payload, max_expansions,
                    max_checks, tail_room, v_cap_many, stop_line).run(seeds)
 
 
-#: Cost [m per s] of the time a plan still needs, past its horizon, to reach a stop line that
-#: caps its tail (``search``'s ``stop_line``): small, so that it orders plans of equal progress
-#: rather than trading progress for arrival.
-ARRIVAL_COST = 0.5
+#: Cost [m per s] of the time a plan would still need, past its horizon, to reach the next stop
+#: line (``search``'s ``stop_line``): it orders the plans that the line's cap makes equal in
+#: progress, and beats the acceleration penalties of a last creep of 0.25-0.5 m (a tenth of a
+#: second sooner at the line is worth 0.2 m).
+ARRIVAL_COST = 2.0
 
 
-def time_to_cover(d: float, v0: float, v_cap: float, a_max: float) -> float:
-    """Least time to cover ``d`` metres from speed v0, accelerating at a_max up to v_cap [s]."""
-    if d <= 0.0:
-        return 0.0
+def time_to_stop_at(d: float, v0: float, v_cap: float, a: float, b: float) -> float:
+    """Least time [s] to come to rest exactly ``d`` metres ahead from speed v0, accelerating at
+    ``a`` up to v_cap and braking at ``b`` (both positive); v0 / b when braking now already
+    takes more than d. Arriving *at rest* is what counts at a stop line: there the ego looks,
+    and a plan still moving fast far from the line gets there no sooner than one that crept
+    up to it."""
     v0 = min(v0, v_cap)
-    t_acc = (v_cap - v0) / a_max
-    d_acc = v0 * t_acc + 0.5 * a_max * t_acc ** 2
-    if d >= d_acc:
-        return t_acc + (d - d_acc) / v_cap
-    return (-v0 + (v0 * v0 + 2.0 * a_max * d) ** 0.5) / a_max
+    if d <= 0.0 or v0 * v0 / (2.0 * b) >= d:
+        return v0 / b
+    vp = ((2.0 * a * b * d + b * v0 * v0) / (a + b)) ** 0.5
+    if vp <= v_cap:
+        return (vp - v0) / a + vp / b
+    d_acc = (v_cap * v_cap - v0 * v0) / (2.0 * a)
+    d_brk = v_cap * v_cap / (2.0 * b)
+    return (v_cap - v0) / a + (d - d_acc - d_brk) / v_cap + v_cap / b
 
 
 class _Search:
@@ -182,12 +190,14 @@ class _Search:
         reach = max_progress(child.v_lon, self.cap_root, self.a_max, self.tail)
         if self.tail_room is not None:
             reach = min(reach, self.tail_room(child))
+        arrival = 0.0
         if self.stop_line is not None:
             line = self.stop_line(child)
-            if line < reach:
-                return (self.cap_root * self.tail - line
-                        + ARRIVAL_COST * time_to_cover(line, child.v_lon, self.cap_root, self.a_max))
-        return self.cap_root * self.tail - reach
+            if line < np.inf:
+                reach = min(reach, line)
+                arrival = ARRIVAL_COST * min(time_to_stop_at(line, child.v_lon, self.cap_root, self.a_max,
+                                                             -min(self.spec.a_lon)), self.tail)
+        return self.cap_root * self.tail - reach + arrival
 
     def seed_plans(self, seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
         """(cost, index, states (n, 4), actions, edge costs) of every seed whose kinematics

@@ -91,17 +91,17 @@ def lane_penalties_reference(ctx: PlanningContext, s: np.ndarray, l: np.ndarray,
 
 def creep_room(ctx: PlanningContext) -> Callable[[EgoState], float]:
     """For a plan's final state: the room [m] to the creep stop line of the next conflict
-    ahead (where the ego's footprint would first touch a foe lane, ``SafeSetTable.creep_end``);
-    inf when the state is itself on or past a foe lane, or off the own lanes. Whether the ego
-    may cross there is decided by the safety checks when it gets there, not by this value."""
+    ahead along the route (where the ego's footprint, centred on the route's lane, would first
+    touch a foe lane: ``SafeSetTable.creep_end``, the same at every lateral offset); inf when
+    the state is on or past a foe lane, or no conflict follows. Whether the ego may cross
+    there is decided by the safety checks when it gets there, not by this value."""
     grid, end = ctx.game.grid, ctx.game.safe.creep_end
 
     def room(state: EgoState) -> float:
         i = int(math.floor((state.s - grid.s0) / grid.ds))
-        j = int(math.floor((state.l - grid.l0) / grid.dl))
-        if not (0 <= i < grid.n_s and 0 <= j < grid.n_l):
+        if not 0 <= i < grid.n_s:
             return math.inf
-        return max(float(end[i, j]) - state.s, 0.0)
+        return max(float(end[i]) - state.s, 0.0)
 
     return room
 

@@ -13,7 +13,7 @@ from typing import Callable
 import numpy as np
 
 from occsim.game.ego import EgoState
-from occsim.planning.clearance import leader_room
+from occsim.planning.clearance import creep_room, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import LatticeSpec, lat_step, lon_step
 from occsim.planning.base import Observation
@@ -114,6 +114,56 @@ def slow_then_go_seeds(root: EgoState, spec: LatticeSpec, v_cap: Callable[[float
     return out
 
 
+def creep_seeds(root: EgoState, spec: LatticeSpec, room: float, speeds: tuple[float, ...] = (1.0, 2.0, 3.0),
+                brake: float = -2.0) -> list[Actions]:
+    """Active perception at a blind junction: approach the creep stop line ``room`` metres
+    ahead at a creep speed and stop short of it. For each of ``speeds``: change speed towards
+    it (up at the smallest positive lattice acceleration, down at twice ``brake``), hold it
+    for as many steps as still let braking at ``brake`` end at or before the line, then brake
+    to rest. A* with a small budget spends it on the fast children that the safety check
+    rejects near the line, and the slow plan that edges up to it is found from these. Each
+    speed also gives the plans with one and two steps of holding less (stopping up to a
+    metre earlier): the danger test's occupancy tables and Ω's foe areas are separate
+    over-approximations, and the last fraction of a metre before the line may be in one and
+    not in the other."""
+    if not math.isfinite(room):
+        return []
+    n, dt = spec.horizon_steps, spec.step_s
+    up = min((a for a in spec.a_lon if a > 0), default=0.0)
+    if up == 0.0 or brake not in spec.a_lon or 2 * brake not in spec.a_lon:
+        return []
+    out = []
+    for c in speeds:
+        fits = []
+        for hold in range(n + 1):
+            acts, s, v, held = [], 0.0, root.v_lon, 0
+            for _ in range(n):
+                if held < hold and abs(v - c) > 1e-9:
+                    a = up if v < c else 2 * brake
+                    if (v < c and v + a * dt > c + 1e-9) or (v > c and v + a * dt < c - 1e-9):
+                        a = (c - v) / dt
+                        if a not in spec.a_lon:
+                            a = up if v < c else 2 * brake
+                elif held < hold:
+                    a, held = 0.0, held + 1
+                else:
+                    a = max(brake, -v / dt) + 0.0   # no -0.0 in a plan
+                    if a not in spec.a_lon:
+                        a = brake
+                v1 = max(v + a * dt, 0.0)
+                s += 0.5 * (v + v1) * dt
+                v = v1
+                acts.append((a, 0.0))
+            if s + v * v / (-2 * brake) <= room + 1e-9:
+                fits.append(acts)
+            else:
+                break
+        for acts in fits[-1:-4:-1]:
+            if acts not in out:
+                out.append(acts)
+    return out
+
+
 def edge_out_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], v_cap: Callable[[float], float],
                    pairs: tuple[int, ...] = (1, 2, 3), holds: tuple[float, ...] = (0.0, -2.0),
                    commit: tuple[float, ...] = (4.0, 2.0)) -> list[Actions]:
@@ -166,7 +216,8 @@ def planning_seeds(ctx: PlanningContext, obs: Observation, previous: Actions | N
                    slow_then_go: bool = False) -> list[Actions]:
     """Every seed family for a search from ``obs``; ``slow_then_go`` adds
     :func:`slow_then_go_seeds` (the hybrid's active perception along the road), except behind
-    an observed vehicle ahead in the ego's lane, where accelerating phases are futile."""
+    an observed vehicle ahead in the ego's lane, where accelerating phases are futile, and
+    :func:`creep_seeds` towards the next creep stop line."""
     spec = ctx.lattice
     ego = obs.ego
     centres = lane_centres(ctx, ego.s)
@@ -174,5 +225,6 @@ def planning_seeds(ctx: PlanningContext, obs: Observation, previous: Actions | N
     go = slow_then_go and math.isinf(leader_room(ctx, obs)(ego))
     return (constant_seeds(spec, previous)
             + (slow_then_go_seeds(ego, spec, ctx.speed_limit) if go else [])
+            + (creep_seeds(ego, spec, creep_room(ctx)(ego)) if slow_then_go else [])
             + lateral_seeds(ego, spec, centres, (4.0, 0.0, -4.0), ctx.speed_limit)
             + edge_out_seeds(ego, spec, others, ctx.speed_limit))

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from occsim.game.ego import EgoLimits, EgoState
-from occsim.planning.astar import max_progress, search
-from occsim.planning.seeds import constant_seeds
+from occsim.planning.astar import max_progress, search, time_to_stop_at
+from occsim.planning.seeds import constant_seeds, creep_seeds
 from occsim.planning.base import integrate
 from occsim.planning.lattice import LatticeSpec, edge_actions, expand, rollout_edge
 from occsim.planning.plan import Plan, follow
@@ -105,6 +105,59 @@ def test_seeds_count_against_the_check_budget():
     res = search(root, spec, actions, lambda s: 20.0, 4.0, accept, lambda s, l, al, at: np.zeros(len(s)),
                  max_expansions=100000, max_checks=12, seeds=constant_seeds(spec))
     assert len(calls) == res.generated == 12 and not res.complete
+
+
+@pytest.mark.parametrize("d, v0", [(0.75, 0.0), (3.0, 1.0), (10.0, 6.0), (80.0, 2.0), (0.2, 3.0)])
+def test_time_to_stop_at_is_the_bang_bang_profile_that_ends_at_rest_on_the_line(d, v0):
+    a, b, cap = 4.0, 8.0, 13.0
+    t = time_to_stop_at(d, v0, cap, a, b)
+    if v0 * v0 / (2 * b) >= d:
+        assert t == pytest.approx(v0 / b)       # cannot stop in time: braking now
+        return
+    # a fine simulation of "accelerate (up to the cap), then brake at the last moment"
+    dt, x, v, tt = 1e-4, 0.0, v0, 0.0
+    while True:
+        if v * v / (2 * b) >= d - x - 1e-12:
+            tt += v / b
+            break
+        v1 = min(v + a * dt, cap)
+        x += 0.5 * (v + v1) * dt
+        v, tt = v1, tt + dt
+    assert t == pytest.approx(tt, abs=2e-3)
+
+
+def test_creep_seeds_stop_short_of_the_line_and_move_first():
+    spec = LatticeSpec(horizon_steps=6)
+    for v0, room in ((0.0, 2.75), (0.0, 7.5), (3.0, 5.0), (10.0, 30.0)):
+        seeds = creep_seeds(EgoState(s=0.0, l=0.0, v_lon=v0), spec, room)
+        assert seeds, (v0, room)
+        for acts in seeds:
+            assert all(a in spec.a_lon and at == 0.0 for a, at in acts)
+            s, v = 0.0, v0
+            for a, _ in acts:
+                v1 = max(v + a * spec.step_s, 0.0)
+                s, v = s + 0.5 * (v + v1) * spec.step_s, v1
+            assert s + v * v / 4.0 <= room + 1e-9      # braking at 2 m/s^2 still ends before it
+        if v0 == 0.0:
+            assert any(acts[0][0] > 0 for acts in seeds)
+    assert creep_seeds(EgoState(s=0.0, l=0.0, v_lon=0.0), spec, float("inf")) == []
+
+
+def test_with_a_stop_line_the_search_creeps_up_to_it_instead_of_waiting():
+    """From rest 3 m before a line it may not pass, plans that wait and then accelerate and
+    plans that creep up to the line make the same progress once the tail is capped there;
+    the time still needed to stand at the line decides, and the first action moves."""
+    spec = LatticeSpec(horizon_steps=6, a_lat=(0.0,))
+    actions = edge_actions(spec, EgoLimits())
+    line = 3.0
+    ok = lambda p, c, a: (c.s + c.v_lon ** 2 / 16.0 <= line + 1e-9, None)
+    room = lambda st: line - st.s if st.s < line else float("inf")
+    root = EgoState(s=0.0, l=0.0, v_lon=0.0)
+    res = search(root, spec, actions, lambda s: 13.0, 4.0, ok, lambda s, l, al, at: 0.02 * np.abs(al),
+                 max_expansions=100000, max_checks=100000, stop_line=room,
+                 seeds=constant_seeds(spec) + creep_seeds(root, spec, line))
+    assert res.complete and res.nodes[1].state.s > 0.0
+    assert line - 0.75 <= res.nodes[-1].state.s <= line and res.nodes[-1].state.v_lon <= 1.0
 
 
 def test_max_progress_is_an_upper_bound_of_reachable_distance():

@@ -189,8 +189,8 @@ def test_four_way_with_the_sensor_at_the_centre_the_hybrid_creeps_up_to_its_cree
     res = run_episode(sc, PlannerKind.HYBRID)
     net = load_network(sc.net_file)
     ctx = GameContext.build(net, build_route(net, sc.ego.route))
-    i, j, _ = ctx.grid.cell(sc.ego.start_s, 0.0)
-    line = float(ctx.safe.creep_end[i, j])          # the last centre position clear of every foe lane
+    i, _, _ = ctx.grid.cell(sc.ego.start_s, 0.0)
+    line = float(ctx.safe.creep_end[i])          # the last centre position clear of every foe lane
     entry = float(build_route(net, sc.ego.route).lane_start_s[1])
     assert entry - 3.0 < line < entry               # short of the junction area's edge by the right turn's bulge
     s_end = float(res.trace["s"].iloc[-1])

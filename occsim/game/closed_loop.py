@@ -55,7 +55,9 @@ def _plan_safe_call(ctx: GameContext, ko: KC.KernelObserved, prepared: KC.Kernel
 class PlanSafeQueries:
     """``plan_safe`` for many ego states against the same observed vehicles (a planner's
     search): the kernel's arguments are converted once per shadow set (``prepare``) and per
-    time rather than on every call, which is most of a call's Python cost."""
+    time rather than on every call, which is most of a call's Python cost. A node's check
+    takes the observed vehicles where their prediction puts them at its time
+    (``GameContext.kernel_observed(as_seen_then=True)``)."""
 
     __slots__ = ("_ctx", "_observed", "_at")
 
@@ -73,7 +75,7 @@ class PlanSafeQueries:
         """``plan_safe(ego, shadows, observed, ctx)`` for ``prepared = prepare(shadows)``."""
         ko = self._at.get(ego.t)
         if ko is None:
-            ko = self._at[ego.t] = self._ctx.kernel_observed(self._observed, ego.t)
+            ko = self._at[ego.t] = self._ctx.kernel_observed(self._observed, ego.t, as_seen_then=True)
         return _plan_safe_call(self._ctx, ko, prepared, ego)
 
 

@@ -115,13 +115,14 @@ class GameContext:
         fp[KC.P_A_MIN], fp[KC.P_A_MAX], fp[KC.P_A_TOT] = limits.a_lon_min, limits.a_lon_max, limits.a_total
         fp[KC.P_A_LAT], fp[KC.P_TAN_PSI], fp[KC.P_V_CAP] = mp.a_lat, math.tan(mp.psi_max), v_cap
         fp[KC.P_VLAT_EPS], fp[KC.P_HL], fp[KC.P_HW] = mp.v_lat_eps, limits.length / 2, limits.width / 2
-        fp[KC.P_D_LEAD], fp[KC.P_LEAD_MARGIN] = odd.d_max, mp.lead_margin
+        fp[KC.P_D_LEAD], fp[KC.P_LEAD_MARGIN] = odd.d_obs, mp.lead_margin
         fp[KC.P_LAT_MARGIN], fp[KC.P_LON_MARGIN], fp[KC.P_ROAD_TOL] = mp.lat_margin, mp.lon_margin, mp.road_tol
         fp[KC.P_A_ODD], fp[KC.P_D_ODD], fp[KC.P_V_TOL], fp[KC.P_L_MIN] = odd.a_max, odd.d_max, odd.v_tol, odd.l_min
         fp[KC.P_SPLIT_P], fp[KC.P_SPLIT_V] = danger.split_p, danger.split_v
         fp[KC.P_MIN_DP], fp[KC.P_MIN_DV] = danger.min_dp, danger.min_dv
         fp[KC.P_MAX_BOXES], fp[KC.P_MAX_DEPTH], fp[KC.P_OPEN_REAR_T] = danger.max_boxes, danger.max_depth, t_total
         fp[KC.P_FOLLOW_DELAY] = danger.follower_delay
+        fp[KC.P_D_OBS] = odd.d_obs
         acc = np.array([m.accel(limits) for m in LONGITUDINALS])
         acc_floor = np.array([m.floor(mp) for m in LONGITUDINALS])
         kc = KC.KernelArrays(
@@ -160,10 +161,23 @@ class GameContext:
                            kernel=KC.KernelContext(*kc), work_arrays=work, work=KC.KernelWork(*work))
 
     # -- helpers for callers and references
-    def kernel_observed(self, observed: Observed | None, t: float) -> KC.KernelObserved:
+    def kernel_observed(self, observed: Observed | None, t: float, as_seen_then: bool = False) -> KC.KernelObserved:
+        """The observed vehicles as the kernels take them for a check at time t. By default
+        they are the observation of ``observed.t``, ``t - observed.t`` old: the kernels bound
+        what they may have done since (braking at most d_obs, ``reach.observed_body``).
+        ``as_seen_then``: where their prediction puts them at t, as an observation made at t
+        (a search node's check: the node's own observation would replace the prediction, and
+        every executed tick is verified against a real one)."""
         o = observed if observed is not None else _EMPTY
+        dt = float(t - o.t)
+        if as_seen_then and dt != 0.0 and len(o):
+            on = o.lane >= 0
+            sx, sy = o.straight_ahead(dt)
+            return KC.KernelObserved(lane=o.lane, s=np.where(on, o.lane_s + o.speed * dt, o.lane_s), v=o.speed,
+                                    length=o.length, width=o.width, x=np.where(on, o.x, sx),
+                                    y=np.where(on, o.y, sy), yaw=o.yaw, dt=0.0)
         return KC.KernelObserved(lane=o.lane, s=o.lane_s, v=o.speed, length=o.length, width=o.width,
-                                x=o.x, y=o.y, yaw=o.yaw, dt=float(t - o.t))
+                                x=o.x, y=o.y, yaw=o.yaw, dt=dt)
 
     def observed_route_s(self, observed: Observed, t: float) -> list[tuple[float, bool]]:
         """Route arc length of each observed vehicle predicted to time t (ok False off-route)."""

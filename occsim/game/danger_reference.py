@@ -48,7 +48,7 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
     nf = int(occ.n_steps[r]) - 1
 
     def pushed(t):
-        return -math.inf if shield is None else min(shield.front + _dmin(shield.speed, t, d), shield.lane_end) + length
+        return -math.inf if shield is None else min(shield.front + _dmin(shield.speed, t, ctx.odd.d_obs), shield.lane_end) + length
 
     def lowest_front(t):
         return max(p_lo + length + _dmin(v_lo, t, d), pushed(t))

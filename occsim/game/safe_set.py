@@ -333,7 +333,7 @@ def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> 
         if s_o + observed.length[q] / 2 <= ego.s - lim.length / 2:
             continue
         gap = s_o - observed.length[q] / 2 - (ego.s + lim.length / 2)
-        need = safe_follow_gap(ego.v_lon, float(observed.speed[q]), -lim.a_lon_min, ctx.odd.d_max)
+        need = safe_follow_gap(ego.v_lon, float(observed.speed[q]), -lim.a_lon_min, ctx.odd.d_obs)
         if gap < need + ctx.manoeuvres.lead_margin:
             return False
     return True

@@ -23,7 +23,7 @@ _TOP = {"extends": _STR, "name": _STR, "variant": _STR, "network": _STR, "additi
 _EGO = {"route": _ROUTE, "start_s": _NUM, "start_speed_mps": _NUM, "goal_s": _NUM,
         "length_m": _NUM, "width_m": _NUM}
 _SENSOR = {"range_m": _NUM, "height_m": _NUM, "sample_spacing_m": _NUM, "offset_m": _NUM}
-_ODD = {"a_max": _NUM, "d_max": _NUM, "v_tol": _NUM, "l_min": _NUM, "h_min": _NUM}
+_ODD = {"a_max": _NUM, "d_max": _NUM, "v_tol": _NUM, "l_min": _NUM, "h_min": _NUM, "d_obs": _NUM}
 _PLANNER = {"horizon_steps": _INT, "step_s": _NUM}
 _PARKED = {"lane": _STR, "pos_m": _NUM, "length_m": _NUM, "width_m": _NUM}
 _VEHICLE = {"route": _ROUTE, "pos_m": _NUM, "speed_mps": _NUM, "length_m": _NUM, "width_m": _NUM}
@@ -38,7 +38,7 @@ _REQUIRED_EGO = ("route", "start_s", "start_speed_mps", "goal_s")
 _POSITIVE = {"duration_s", "horizon_steps", "length_m", "width_m", "range_m", "height_m",
              "sample_spacing_m", "a_max", "d_max", "l_min", "h_min", "step_s"}
 _NON_NEGATIVE = {"start_s", "start_speed_mps", "goal_s", "pos_m", "speed_mps", "spawn_time_s",
-                 "trigger_s", "rate_vph", "v_tol", "density_scale"}
+                 "trigger_s", "rate_vph", "v_tol", "density_scale", "d_obs"}
 _FRACTION = {"pos_frac", "speed_frac"}
 
 

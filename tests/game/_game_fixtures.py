@@ -151,8 +151,8 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     on for a step would leave it unable to stop before the ego's own stopping point at d_max
     ("as_needed", the most adversarial follower), or at once ("always"). ``floor`` = (f0, u):
     an observed vehicle ahead of which pair i's pursuer starts, front f0[i] at speed u[i] on its
-    first lane, braking at d_max; strategies that would let it fall behind that front are
-    impossible and never count as hits (unless it is braking as the ego's follower); with
+    first lane, braking at the ODD's d_obs (an admissible pursuer never forces it harder);
+    strategies that would let it fall behind that front are impossible and never count as hits (unless it is braking as the ego's follower); with
     ``with_possible`` the (N, S) mask of the others is returned too. Returns (N, S): the footprints overlapped at some sample time.
     """
     lim: EgoLimits = ctx.limits
@@ -211,13 +211,13 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
         x = x + 0.5 * (v + v_new) * dt
         v = v_new
         if floor is not None:
-            # the vehicle brakes as hard as the ODD allows: the lowest front the shield admits;
+            # the vehicle brakes as hard as the ODD allows it (d_obs): the lowest front the shield admits;
             # a trajectory that falls behind it does not exist (the vehicle would run into it),
             # except while it brakes as the ego's follower (the vehicle behind it is then a
             # follower of the ego too, which Ω assumes brakes)
             tk = t[k] + dt
-            u = floor[1]
-            f = (floor[0] + np.where(tk < u / d, u * tk - 0.5 * d * tk * tk, u * u / (2 * d)))[:, None] + length[:, None]
+            u, dob = floor[1], ctx.odd.d_obs
+            f = (floor[0] + np.where(tk < u / dob, u * tk - 0.5 * dob * tk * tk, u * u / (2 * dob)))[:, None] + length[:, None]
             impossible |= (x < f - 1e-9) & ~duty
     if floor is not None:
         hit &= ~impossible

@@ -69,14 +69,29 @@ def test_junction_stopping_before_the_creep_line_not_past_it():
     assert inv_safe_state(EgoState(140.0, 0.0, 10.0), None, ctx)   # out on J2W_0
 
 
-@pytest.mark.parametrize("v_ego,v_lead", [(12.0, 12.0), (20.0, 12.0), (12.0, 20.0), (20.0, 0.0)])
+def _closest_gap_when_both_brake(gap, v_ego, v_lead, d_ego, d_lead, dt=1e-3):
+    """Smallest bumper gap while the ego brakes at d_ego and its leader at d_lead, by steps."""
+    xe, xl, ve, vl, low = 0.0, gap, v_ego, v_lead, gap
+    while ve > 0 or vl > 0:
+        ve1, vl1 = max(ve - d_ego * dt, 0.0), max(vl - d_lead * dt, 0.0)
+        xe, xl = xe + 0.5 * (ve + ve1) * dt, xl + 0.5 * (vl + vl1) * dt
+        ve, vl = ve1, vl1
+        low = min(low, xl - xe)
+    return low
+
+
+@pytest.mark.parametrize("v_ego,v_lead", [(12.0, 12.0), (20.0, 12.0), (12.0, 20.0), (20.0, 0.0), (8.0, 12.0)])
 def test_leader_gap_is_both_braking_distance(v_ego, v_lead):
-    """Behind an observed leader, Ω iff the bumper gap exceeds the distance needed when both
-    brake at 8 m/s^2 (plus the leader margin)."""
+    """Behind an observed leader, Ω iff the bumper gap exceeds the distance needed when the ego
+    brakes at 8 m/s^2 and the leader at the ODD's d_obs (4 by default: an observed vehicle
+    brakes no harder), plus the leader margin; the gap is checked by stepping both stops."""
     ctx = context("overtake")
+    assert ctx.odd.d_obs == 4.0
     k = ctx.graph.index("E0_0")
-    need = max(0.0, (v_ego ** 2 - v_lead ** 2) / 16.0)
-    assert safe_follow_gap(v_ego, v_lead, 8.0, 8.0) == pytest.approx(need)
+    need = safe_follow_gap(v_ego, v_lead, 8.0, ctx.odd.d_obs)
+    assert _closest_gap_when_both_brake(need + 1e-3, v_ego, v_lead, 8.0, 4.0) >= 0.0
+    assert need == 0.0 or _closest_gap_when_both_brake(need - 0.05, v_ego, v_lead, 8.0, 4.0) < 0.0
+    assert safe_follow_gap(v_ego, v_lead, 8.0, 8.0) == pytest.approx(max(0.0, (v_ego ** 2 - v_lead ** 2) / 16.0))
     s_ego = 300.0
     for extra, expect in ((-0.05, False), (0.05, True)):
         gap = need + ctx.manoeuvres.lead_margin + extra

@@ -77,16 +77,19 @@ def test_overtaking_baseline_stays_behind_the_truck(scenario):
     assert outcome(scenario, "baseline")["overtake_completed"] is False
 
 
-@pytest.mark.xfail(strict=True, reason="the hybrid pulls out and can accelerate in the oncoming lane, but "
-                                       "PlanSafe fails once it is alongside the truck: a car hidden in the "
-                                       "wedge just ahead of the truck may brake, the truck may brake for it, "
-                                       "and from alongside the ego can neither get behind a truck braking at "
-                                       "d_max nor merge ahead past that car. Trusting the truck's constant "
-                                       "speed there (tried twice) completes the pass, and collides in the "
-                                       "stored campaign cases with a slow car ahead of the truck")
 def test_overtaking_late_oncoming_hybrid_completes():
+    """Under the built-in's [odd] d_obs = 0.5 (the paper's constant-speed truck): it edges out,
+    passes and merges back ahead of the truck, every tick verified."""
     s = outcome("overtake_complete", "hybrid")
-    assert s["overtake_completed"] is True and s["max_lateral_m"] > 3.0
+    assert s["overtake_completed"] is True and s["max_lateral_m"] > 3.0 and not s["collided"]
+    assert s["closed_loop_ticks"] == 0 and s["plan_verify_failures"] == 0
+
+
+def test_overtaking_under_the_default_observed_braking_bound_the_pass_is_not_provable():
+    """With d_obs at its default 4 m/s^2 the truck may slow by 4 m/s^2 for a car hidden ahead of
+    it, and no escape from beside it is proven: the hybrid pulls out but does not pass."""
+    s = outcome("overtake_complete", "hybrid", ("odd.d_obs=4",))
+    assert s["overtake_completed"] is False and not s["collided"] and s["max_lateral_m"] > 3.0
 
 
 def test_overtaking_early_oncoming_hybrid_edges_out_and_aborts():

@@ -44,6 +44,9 @@ def test_overrides_address_list_items_and_nested_tables():
     (["pursuer.0.behaviour=\"teleport\""], "behaviour must be one of"),
     (["ego.goal_s=5000"], "beyond the route's end"),
     (["odd.d_max=0"], "odd.d_max must be > 0"),
+    (["odd.d_obs=9"], "odd.d_obs must be between 0 and odd.d_max (8), got 9"),
+    (["odd.d_obs=-1"], "odd.d_obs must be >= 0"),
+    (["odd.d_max=3", "odd.d_obs=3.5"], "odd.d_obs must be between 0 and odd.d_max (3), got 3.5"),
     (["parked=[{lane=\"W2J_0\", pos_m=500.0}]"], "beyond the end of lane"),
 ])
 def test_bad_values_give_one_line_errors_naming_the_key(overrides, message):
@@ -51,6 +54,12 @@ def test_bad_values_give_one_line_errors_naming_the_key(overrides, message):
         load_scenario("junction_pass", overrides)
     assert message in str(err.value)
     assert "\n" not in str(err.value)
+
+
+def test_the_observed_braking_bound_defaults_to_4_or_d_max_if_lower():
+    assert load_scenario("junction_pass", ()).odd.d_obs == 4.0
+    assert load_scenario("junction_pass", ("odd.d_max=3",)).odd.d_obs == 3.0
+    assert load_scenario("junction_pass", ("odd.d_obs=0",)).odd.d_obs == 0.0
 
 
 def test_a_user_scenario_file_against_a_sumocfg(tmp_path):

@@ -17,7 +17,7 @@ import math
 import numpy as np
 from numba import njit
 
-from occsim.game.kernels.context import P_A_ODD, P_D_ODD, P_DT, P_FOLLOW_DELAY
+from occsim.game.kernels.context import P_A_ODD, P_D_OBS, P_D_ODD, P_DT, P_FOLLOW_DELAY
 from occsim.game.kernels.reach import dmax_, dmin_, follow_reach, shield_front, time_to_cover
 from occsim.game.kernels.records import (EP_ACTIVE, EP_ENTRANT_SPEED, EP_ENTRANT_T, EP_ENTRANTS, EP_FRONT,
                                          EP_SPEED, EP_T, MI_N_STEPS, WIN_FIRST, WIN_LAST)
@@ -81,6 +81,7 @@ def caught_while_moving(C, W, r, pth, box, shield, V, n_first, n_last):
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
+    dob = fp[P_D_OBS]   # the shielding vehicle brakes at most d_obs (docs/DESIGN.md §1.4)
     delay = fp[P_FOLLOW_DELAY]
     x0lo = p_lo + plen
     x0hi = p_hi + plen
@@ -93,9 +94,9 @@ def caught_while_moving(C, W, r, pth, box, shield, V, n_first, n_last):
     for n in range(n_first, n_last + 1):
         t0 = n * dt
         t1 = t0 + dt
-        xlo0 = max(x0lo + dmin_(v_lo, t0, d), shield_front(shield, t0, d, plen))
-        xhi0 = max(x0hi + dmax_(v_hi, t0, a, V), shield_front(shield, t0, d, plen))
-        xhi1 = max(x0hi + dmax_(v_hi, t1, a, V), shield_front(shield, t1, d, plen))
+        xlo0 = max(x0lo + dmin_(v_lo, t0, d), shield_front(shield, t0, dob, plen))
+        xhi0 = max(x0hi + dmax_(v_hi, t0, a, V), shield_front(shield, t0, dob, plen))
+        xhi1 = max(x0hi + dmax_(v_hi, t1, a, V), shield_front(shield, t1, dob, plen))
         uhi0 = min(V, v_hi + a * t0)
         if shielded:
             uhi0 = max(uhi0, sv)
@@ -161,6 +162,7 @@ def caught_when_stopped(C, W, r, pth, box, shield, V, nf):
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
+    dob = fp[P_D_OBS]   # the shielding vehicle brakes at most d_obs (docs/DESIGN.md §1.4)
     delay = fp[P_FOLLOW_DELAY]
     x0lo = p_lo + plen
     x0hi = p_hi + plen
@@ -168,8 +170,8 @@ def caught_when_stopped(C, W, r, pth, box, shield, V, nf):
     path_lane, path_off = C.path_lane, C.path_off
     OLO, OHI, OPR, OCE, EP = W.OCC_LO, W.OCC_HI, W.OCC_PRES, W.OCC_CERT, W.EP
     tf = nf * dt
-    xlo_f = max(x0lo + dmin_(v_lo, tf, d), shield_front(shield, tf, d, plen))
-    Xupf = max(x0hi + dmax_(v_hi, tf, a, V), shield_front(shield, tf, d, plen))
+    xlo_f = max(x0lo + dmin_(v_lo, tf, d), shield_front(shield, tf, dob, plen))
+    Xupf = max(x0hi + dmax_(v_hi, tf, a, V), shield_front(shield, tf, dob, plen))
     uf = min(V, v_hi + a * tf)
     if shielded:
         uf = max(uf, sv)

@@ -87,7 +87,8 @@ P_MAX_BOXES = 24    # box budget per PlanSafe call
 P_MAX_DEPTH = 25    # refinement depth
 P_OPEN_REAR_T = 26  # how long vehicles entering at an open rear are considered [s]
 P_FOLLOW_DELAY = 27  # how late a follower may start braking (rule applied at harness ticks) [s]
-N_PARAMS = 28
+P_D_OBS = 28        # hardest braking of a vehicle other than the pursuer (ODD d_obs) [m/s^2]
+N_PARAMS = 29
 
 # grid vector layout (KernelContext.grid)
 G_S0 = 0

@@ -7,10 +7,10 @@ import numpy as np
 from numba import njit
 
 from occsim.game.kernels.box_danger import box_danger
-from occsim.game.kernels.context import (P_L_MIN, P_MAX_BOXES, P_MAX_DEPTH, P_MIN_DP, P_MIN_DV, P_OPEN_REAR_T,
+from occsim.game.kernels.context import (P_D_OBS, P_L_MIN, P_MAX_BOXES, P_MAX_DEPTH, P_MIN_DP, P_MIN_DV, P_OPEN_REAR_T,
                                          P_SPLIT_P, P_SPLIT_V)
 from occsim.game.kernels.occupancy import mark_needed_lanes, occupancy_of_rollout, rollout_occupancy_kernel
-from occsim.game.kernels.reach import NO_SHIELD, shield_of
+from occsim.game.kernels.reach import NO_SHIELD, shield_of, trim_box
 from occsim.game.kernels.records import (BOX_P_HI, BOX_P_LO, BOX_V_HI, BOX_V_LO, MAX_SHADOW_BOXES, MI_STATUS,
                                          N_BOX, ST_FEASIBLE, STK_DEPTH)
 from occsim.game.kernels.rollout import rollout_kernel, rollout_prepare, rollout_status
@@ -184,11 +184,25 @@ def plan_safe_kernel(C, o, shadows, ego, W, reference):
     for i in range(sh_lane.shape[0]):
         nb = shadow_boxes(C, shadows, i, boxes)
         for b in range(nb):
-            shield = shield_of(C, o, sh_lane[i], boxes[b, BOX_P_LO])
+            if not trimmed(C, o, sh_lane[i], boxes[b]):
+                continue
+            shield = shield_of(C, o, sh_lane[i], boxes[b, BOX_P_LO], C.fp[P_D_OBS])
             ok, budget = shadow_covered(C, o, W, occ_done, n_roll, sh_lane[i], boxes[b], budget, shield,
                                         not reference)
             if not ok:
                 return False
+    return True
+
+
+@njit(cache=True, inline="always")
+def trimmed(C, o, k0, box):
+    """Trim the box's rears in place by the observed vehicles' bodies (``reach.trim_box``);
+    False when nothing is left of it."""
+    lo, hi = trim_box(o, k0, box[BOX_P_LO], box[BOX_P_HI], C.fp[P_L_MIN], C.fp[P_D_OBS])
+    if lo > hi:
+        return False
+    box[BOX_P_LO] = lo
+    box[BOX_P_HI] = hi
     return True
 
 
@@ -220,7 +234,10 @@ def closed_loop_kernel(C, o, shadows, ego, pursuer, W, escapes, covers):
         for i in range(n_sh):
             nb = shadow_boxes(C, shadows, i, boxes)
             for b in range(nb):
-                shield = shield_of(C, o, sh_lane[i], boxes[b, BOX_P_LO])
+                if not trimmed(C, o, sh_lane[i], boxes[b]):
+                    covers[r] += 1   # no pursuer state is left in it
+                    continue
+                shield = shield_of(C, o, sh_lane[i], boxes[b, BOX_P_LO], C.fp[P_D_OBS])
                 box = (boxes[b, BOX_P_LO], boxes[b, BOX_P_HI], boxes[b, BOX_V_LO], boxes[b, BOX_V_HI], plen)
                 if not box_danger(C, W, r, sh_lane[i], box, shield):
                     covers[r] += 1
@@ -232,7 +249,7 @@ def point_danger_kernel(C, o, W, n_roll, k, rear, speed, plen, out):
     """Per rollout r and point pursuer state i: out[r, i] = rollout r can be caught."""
     for r in range(n_roll):
         for i in range(rear.shape[0]):
-            shield = shield_of(C, o, k, rear[i])
+            shield = shield_of(C, o, k, rear[i], C.fp[P_D_OBS])
             if W.mi[r, MI_STATUS] != ST_FEASIBLE:
                 out[r, i] = 1
             else:

@@ -75,20 +75,59 @@ def shield_front(shield, t, d, plen):
 
 
 @njit(cache=True, inline="always")
-def shield_of(C, o, k0, p_lo):
-    """The shield (sx, sv, scap) of the foremost observed vehicle on lane k0 whose centre is
-    behind p_lo at the observation's time: every pursuer with rear >= p_lo is ahead of its
-    front (one overlapping its body cannot exist). sx = -inf when there is none."""
+def observed_body(o, q, d_obs):
+    """(lowest front, highest rear, lowest speed) of observed vehicle q at the check time, o.dt
+    after its observation: it brakes at most d_obs and otherwise keeps its speed (its
+    prediction), so its front is at least where braking at d_obs puts it and its rear at most
+    where its constant speed does [m, m, m/s]."""
+    half = 0.5 * o.length[q]
+    front = o.s[q] + dmin_(o.v[q], o.dt, d_obs) + half if d_obs > 0.0 else o.s[q] + o.v[q] * o.dt + half
+    rear = o.s[q] + o.v[q] * o.dt - half
+    return front, rear, max(o.v[q] - d_obs * o.dt, 0.0)
+
+
+@njit(cache=True, inline="always")
+def trim_box(o, k0, p_lo, p_hi, plen, d_obs):
+    """A box of pursuer rears [p_lo, p_hi] on lane k0 without the rears whose body would
+    overlap an observed vehicle's on that lane at the check time (such a pursuer cannot
+    exist): a rear in (highest rear - plen, lowest front) of a vehicle (``observed_body``) is
+    cut off at the box's ends. Returns the trimmed (p_lo, p_hi); p_lo > p_hi when nothing is
+    left. A vehicle strictly inside the box leaves it whole (a sound over-approximation)."""
+    changed = True
+    while changed:
+        changed = False
+        for q in range(o.lane.shape[0]):
+            if o.lane[q] != k0:
+                continue
+            front, rear, _ = observed_body(o, q, d_obs)
+            lo_gap = rear - plen
+            if lo_gap < p_lo < front:
+                p_lo = front
+                changed = True
+            if lo_gap < p_hi < front:
+                p_hi = lo_gap
+                changed = True
+            if p_lo > p_hi:
+                return p_lo, p_hi
+    return p_lo, p_hi
+
+
+@njit(cache=True, inline="always")
+def shield_of(C, o, k0, p_lo, d_obs):
+    """The shield (sx, sv, scap) of the foremost observed vehicle on lane k0 whose body lies
+    behind p_lo at the check time (its lowest front at most p_lo, ``observed_body``): every
+    pursuer with rear >= p_lo stays ahead of its front, which from the check time on also
+    brakes at most d_obs (``shield_front``); sx, sv are that front and speed at their lowest.
+    sx = -inf when there is none."""
     sx = -INF
     sv = 0.0
     for q in range(o.lane.shape[0]):
         if o.lane[q] != k0:
             continue
-        c = o.s[q] + o.v[q] * o.dt
-        if c > p_lo + 1e-9:
+        f, _, v = observed_body(o, q, d_obs)
+        if f > p_lo + 1e-9:
             continue
-        f = c + 0.5 * o.length[q]
         if f > sx:
             sx = f
-            sv = o.v[q]
+            sv = v
     return sx, sv, C.lps[C.lvoff[k0 + 1] - 1]

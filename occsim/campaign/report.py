@@ -29,12 +29,18 @@ def _flag(series: pd.Series) -> np.ndarray:
 
 
 def admissible_mask(table: pd.DataFrame) -> np.ndarray:
-    """Episodes in which every pursuer present was admissible. An episode whose pursuer had no
-    room in the hidden set (none spawned) counts: every vehicle in it is a legitimate one. Only a
-    scripted pursuer placed where the ego had already seen empty road makes an episode
-    inadmissible (not a safety failure of the planner, docs/DESIGN.md §1.1)."""
-    return np.array([v is None or (isinstance(v, float) and math.isnan(v)) or bool(v)
-                     for v in table["pursuer_admissible"]], dtype=bool)
+    """Episodes inside the ODD: every pursuer present was admissible and no other vehicle
+    braked harder than d_obs except as the ego's follower. An episode whose pursuer had no
+    room in the hidden set (none spawned) counts: every vehicle in it is a legitimate one. A
+    scripted pursuer placed where the ego had already seen empty road, or one that forced a
+    vehicle behind it past d_obs (``obs_decel_violations``), makes an episode inadmissible (not
+    a safety failure of the planner, docs/DESIGN.md §1.1)."""
+    placed = np.array([v is None or (isinstance(v, float) and math.isnan(v)) or bool(v)
+                       for v in table["pursuer_admissible"]], dtype=bool)
+    if "obs_decel_violations" not in table:
+        return placed
+    forced = table["obs_decel_violations"].fillna(0).to_numpy(dtype=float) > 0
+    return placed & ~forced
 
 
 def ok_rows(table: pd.DataFrame) -> pd.DataFrame:

@@ -257,6 +257,7 @@ class _Episode:
         summary["sumo_collisions"] = len(self.sumo_partners)
         summary["pursuers_spawned"] = len(self.admissible)
         summary["pursuer_admissible"] = all(self.admissible.values()) if self.admissible else None
+        summary["obs_decel_violations"] = int(self.h.obs_decel_violations)
         return summary
 
 

@@ -28,6 +28,12 @@ EGO_ID = "ego"
 #: the maximum deceleration (bits 0-2), not junction rules (they keep their speed through
 #: intersections)
 SCRIPTED_SPEED_MODE = 0b00111
+#: SUMO's car following needs a positive decel; d_obs = 0 still counts any braking [m/s^2]
+MIN_SUMO_DECEL = 0.1
+#: how far behind a pursuer the harness looks for a vehicle that follows it [m]
+FOLLOWER_LOOKBACK_M = 200.0
+#: braking above d_obs by less than this is SUMO's rounding, not a violation [m/s^2]
+DECEL_TOL_MPS2 = 0.05
 
 
 @dataclass(frozen=True)
@@ -70,7 +76,9 @@ class Harness:
         routes = list(scenario.route_files)
         if scenario.flows:
             routes.append(write_flow_file(scenario.flows, Path(self._tmp.name) / "flows.rou.xml",
-                                          end_s=scenario.duration_s + 10.0))
+                                          end_s=scenario.duration_s + 10.0,
+                                          decel=max(scenario.odd.d_obs, MIN_SUMO_DECEL),
+                                          emergency_decel=scenario.odd.d_max))
         self.session = SumoSession(scenario.net_file, scenario.additional_files, tuple(routes), seed,
                                    extra_args=tuple(sumo_args), backend=backend, gui_delay_ms=gui_delay_ms)
         self.ls = None
@@ -82,6 +90,10 @@ class Harness:
         self._skipped: set[int] = set()
         self.spawn_states: dict[int, tuple[float, float]] = {}
         self._static_polygons: list[np.ndarray] | None = None
+        self._prev_speed: dict[str, float] = {}
+        #: steps x vehicles braking harder than d_obs, not as the ego's follower (docs/DESIGN.md §1.1)
+        self.obs_decel_violations = 0
+        self.first_violation: tuple[float, str, float] | None = None   # (t [s], vehicle, deceleration [m/s^2])
 
     # -- lifecycle --------------------------------------------------------------------------
     def __enter__(self) -> "Harness":
@@ -154,7 +166,9 @@ class Harness:
             ls.vehicle.add(vid, f"vehicle_route{i}", typeID=tid, departPos=str(pos),
                            departSpeed=str(v.speed_mps), departLane="0")
             # its set speed, but never through a vehicle ahead: it brakes as SUMO's car following
-            # does, at most its type's 8 m/s^2 = d_max
+            # does, at most its type's 8 m/s^2 = d_max. Harder than d_obs is the follower duty
+            # behind the ego; anywhere else it is counted (``obs_decel_violations``): a pursuer
+            # placed too close or too slow in front of it forced it, and the run is inadmissible
             ls.vehicle.setSpeedMode(vid, SCRIPTED_SPEED_MODE)
             ls.vehicle.setLaneChangeMode(vid, 0)
             ls.vehicle.setSpeed(vid, v.speed_mps)
@@ -257,9 +271,19 @@ class Harness:
             lane_id = ls.vehicle.getLaneID(vid)
             limit = self.net.lane(lane_id).speed_limit if lane_id in self.net.lanes else 50.0
             v = pursuer_rules.next_speed(p, t - p.spawn_time_s, self._pursuer_speed[i], limit,
-                                         self.scenario.odd, self.dt, self._follower_view(vid, snap))
+                                         self.scenario.odd, self.dt, self._follower_view(vid, snap),
+                                         self._observed_behind(vid, self._pursuer_speed[i]))
             self._pursuer_speed[i] = v
             ls.vehicle.setSpeed(vid, v)
+
+    def _observed_behind(self, vid: str, speed: float) -> bool:
+        """Whether a vehicle other than the ego follows ``vid`` within the distance in which
+        its braking at d_obs could matter (its stopping distance at d_obs, plus 20 m)."""
+        follower = self.ls.vehicle.getFollower(vid, FOLLOWER_LOOKBACK_M)
+        if not follower or follower[0] in ("", EGO_ID):
+            return False
+        u = self.ls.vehicle.getSpeed(follower[0])
+        return follower[1] <= u * u / (2 * max(self.scenario.odd.d_obs, 0.1)) + 20.0
 
     def step(self, cmd: EgoCommand, last: Snapshot | None = None) -> Snapshot:
         """Apply the ego command, drive the pursuers, advance SUMO by one step."""
@@ -268,7 +292,32 @@ class Harness:
         self._drive_pursuers(self.time, last)
         self.move_ego(cmd)
         self.ls.simulationStep()
+        self._count_decel_violations()
         return self.snapshot()
+
+    def _count_decel_violations(self) -> None:
+        """Every vehicle other than the ego, the pursuers and the parked ones that braked
+        harder than d_obs over the last step without the ego as its leader (then the follower
+        duty, up to d_max, binds it) counts once per step: the run left the ODD's world
+        (``obs_decel_violations``)."""
+        ls, odd = self.ls, self.scenario.odd
+        speeds = {}
+        for vid in ls.vehicle.getIDList():
+            kind = self.kinds.get(vid, VehicleKind.BACKGROUND)
+            if vid == EGO_ID or kind in (VehicleKind.PURSUER, VehicleKind.PARKED):
+                continue
+            v = ls.vehicle.getSpeed(vid)
+            speeds[vid] = v
+            before = self._prev_speed.get(vid)
+            if before is None or (before - v) / self.dt <= odd.d_obs + DECEL_TOL_MPS2:
+                continue
+            leader = ls.vehicle.getLeader(vid, 0.0)
+            if leader and leader[0] == EGO_ID:
+                continue
+            self.obs_decel_violations += 1
+            if self.first_violation is None:
+                self.first_violation = (self.time, vid, (before - v) / self.dt)
+        self._prev_speed = speeds
 
     # -- observation -------------------------------------------------------------------------
     def snapshot(self) -> Snapshot:

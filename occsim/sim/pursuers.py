@@ -37,9 +37,22 @@ def behaviour_accel(spec: PursuerSpec, age_s: float, speed: float, v_max: float,
     raise ValueError(f"unhandled behaviour {b}")
 
 
+def admissible_braking(speed: float, v_new: float, odd: ODD, dt: float, observed_behind: bool) -> float:
+    """Admissibility (docs/DESIGN.md §1.1): with a vehicle other than the ego following it, a
+    pursuer never brakes harder than d_obs, so that the vehicle behind can follow it braking at
+    d_obs. (One placed closer in front of that vehicle than it can follow still forces it; the
+    harness counts that as ``obs_decel_violations``.)"""
+    if observed_behind:
+        return max(v_new, speed - odd.d_obs * dt, 0.0) if v_new < speed else v_new
+    return v_new
+
+
 def next_speed(spec: PursuerSpec, age_s: float, speed: float, speed_limit: float, odd: ODD,
-               dt: float, follower: FollowerView | None) -> float:
+               dt: float, follower: FollowerView | None, observed_behind: bool = False) -> float:
     """Speed for the next step: the behaviour within the ODD, overridden by the follower rule.
+
+    ``observed_behind``: a vehicle other than the ego follows the pursuer closely; its braking
+    is then held to d_obs (``admissible_braking``).
 
     Follower rule: a pursuer behind the ego in its own lane and direction brakes at d_max as
     soon as continuing would leave it unable to stop behind the ego were both to brake at
@@ -48,7 +61,7 @@ def next_speed(spec: PursuerSpec, age_s: float, speed: float, speed_limit: float
     """
     v_max = odd.v_max(speed_limit)
     a = behaviour_accel(spec, age_s, speed, v_max, odd)
-    v_new = min(max(speed + a * dt, 0.0), v_max)
+    v_new = admissible_braking(speed, min(max(speed + a * dt, 0.0), v_max), odd, dt, observed_behind)
     if follower is not None:
         # the ego may itself brake during the step, so no credit is taken for its motion:
         # brake when the follower's stopping point after the step would reach the ego's

@@ -92,6 +92,21 @@ def test_overtaking_under_the_default_observed_braking_bound_the_pass_is_not_pro
     assert s["overtake_completed"] is False and not s["collided"] and s["max_lateral_m"] > 3.0
 
 
+@pytest.mark.parametrize("planner", SAFE)
+def test_overtaking_a_car_hidden_ahead_of_the_truck_brakes_and_the_truck_with_it(planner):
+    """The cascade: a car hidden 40 m ahead of the truck at its speed brakes (for 6 s from t = 0)
+    and the truck behind it brakes too, both within d_obs = 0.5 (the car is admissible: the
+    harness holds it to what the truck can follow). Neither safe planner collides, in the
+    ODD's world (no vehicle forced past d_obs). The game's shield with the truck braking at
+    d_obs is what makes this safe: tests/game/test_shield.py fails when that braking is made
+    10 % optimistic."""
+    s = outcome("overtake_complete", planner, (
+        "duration_s=25", 'pursuer=[{route = ["E0"], lane = "E0_0", pos_m = 170.0, speed_mps = 12.0, '
+        'spawn_time_s = 0.0, behaviour = "brake_then_accelerate", trigger_s = 6.0}]'))
+    assert s["pursuers_spawned"] == 1 and s["obs_decel_violations"] == 0
+    assert not s["collided"] and s["sumo_collisions"] == 0, s["collision_with"]
+
+
 def test_overtaking_early_oncoming_hybrid_edges_out_and_aborts():
     s = outcome("overtake_abort", "hybrid")
     assert s["max_lateral_m"] > 0.5 and s["overtake_completed"] is False

@@ -168,3 +168,62 @@ def test_a_scripted_vehicle_brakes_for_a_slow_vehicle_ahead_instead_of_driving_t
                 speeds.append(o.speed[t])
     assert len(gaps) > 100 and min(gaps) > 0.0, min(gaps)
     assert speeds[0] == pytest.approx(12.0, abs=0.5) and min(speeds) < 2.5
+    # it had 40 m to shed 10 m/s: harder than the built-in's d_obs = 0.5 allows, so the run
+    # left the ODD's world and is counted so (an inadmissible run, never a silent one)
+    assert h.obs_decel_violations > 0 and h.first_violation[1] == "vehicle0"
+    assert h.first_violation[2] > sc.odd.d_obs
+
+
+def _drive(h, sc, steps):
+    path = h.route.path
+    xy = path.position(sc.ego.start_s, 0.0)
+    cmd = EgoCommand(float(xy[0]), float(xy[1]), float(path.heading(sc.ego.start_s)), 0.0)
+    snap = h.snapshot()
+    out = []
+    for _ in range(steps):
+        snap = h.step(cmd, snap)
+        out.append(snap)
+    return out
+
+
+@pytest.mark.parametrize("d_obs", [0.5, 4.0])
+def test_a_pursuer_ahead_of_a_scripted_vehicle_brakes_no_harder_than_it_may_follow(d_obs):
+    """A pursuer 60 m ahead of the truck at its speed that would brake at d_max for 3 s: where the
+    truck behind it is within its stopping distance at d_obs, admissibility holds the pursuer
+    to d_obs; either way the truck follows it within d_obs and nothing is counted."""
+    h, sc = _harness("overtake_complete", [f"odd.d_obs={d_obs}",
+                                           'pursuer=[{route = ["E0"], lane = "E0_0", pos_m = 190.0, '
+                                           'speed_mps = 12.0, spawn_time_s = 0.0, behaviour = "brake_then_accelerate", '
+                                           'trigger_s = 3.0}]'])
+    with h:
+        snaps = _drive(h, sc, 60)
+        violations = h.obs_decel_violations
+    speeds = np.array([s.others.speed[s.others.ids.index("pursuer0")] for s in snaps if "pursuer0" in s.others.ids])
+    truck = np.array([s.others.speed[s.others.ids.index("vehicle0")] for s in snaps])
+    assert len(speeds) > 40 and speeds.min() < 11.0          # it does brake
+    if d_obs == 0.5:
+        # the truck is within its d_obs stopping distance: the pursuer may brake only that hard
+        assert (-np.diff(speeds) / h.dt).max() == pytest.approx(d_obs, abs=1e-6)
+    # (at d_obs = 4 it is far enough ahead for 3 s at d_max to leave the truck room)
+    assert (-np.diff(truck) / h.dt).max() <= d_obs + 0.05
+    assert violations == 0
+
+
+def test_a_vehicle_braking_hard_as_the_ego_s_follower_is_no_violation():
+    """The follower duty binds every vehicle behind the ego up to d_max: the truck behind an
+    ego that stops at 8 m/s^2 brakes harder than d_obs = 0.5, and that is not counted."""
+    h, sc = _harness("overtake_complete", ["vehicle.0.pos_m=90", "pursuer=[]", "ego.start_s=110"])
+    path = h.route.path
+    with h:
+        snap = h.snapshot()
+        s, v = sc.ego.start_s, sc.ego.start_speed_mps
+        truck = []
+        for _ in range(60):
+            v = max(v - 8.0 * h.dt, 0.0)
+            s += v * h.dt
+            xy = path.position(s, 0.0)
+            snap = h.step(EgoCommand(float(xy[0]), float(xy[1]), float(path.heading(s)), v), snap)
+            truck.append(snap.others.speed[snap.others.ids.index("vehicle0")])
+        violations = h.obs_decel_violations
+    assert max(-np.diff(truck)) / h.dt > 0.5 + 0.1     # it did brake harder than d_obs
+    assert violations == 0

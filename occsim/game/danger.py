@@ -22,15 +22,18 @@ trigger is the pursuer's front being in the lane (as SUMO reports lanes). A long
 the union of l_min-long ones moving together, so boxes use l_min.
 
 Shield. A pursuer state whose rear is ahead of an observed vehicle in the same lane stays
-ahead of that vehicle's front, which brakes at most d_max, until the vehicle reaches the lane's
-end, by which time the pursuer has left the lane. The vehicle's constant-speed prediction is
-not relied on: a truck may well brake for a slow car it hides (a campaign caught an earlier
-version that trusted the prediction). This bounds the front from below beside full braking: a
-hidden car just ahead of an occluding truck cannot stand where the truck's braking distance
-puts the truck, nor emerge behind it. States the vehicle would run into are treated as pushed
-along at its speed (the upper bounds of position and speed include the vehicle's), which
-over-approximates the states it leaves possible and keeps the test monotone in the box. The
-kernels take the vehicle from the observed ones (``shield_of``).
+ahead of that vehicle's front, which brakes at most the ODD's d_obs (from its lowest state at
+the check time), until the vehicle reaches the lane's end, by which time the pursuer has left
+the lane: an admissible pursuer never forces the vehicle behind it harder, and the vehicle
+never drives into it (docs/DESIGN.md §1.1, §1.7, with the proof). The vehicle's constant-speed
+prediction alone is not relied on: a truck may well brake for a slow car it hides (a campaign
+caught an earlier version that trusted the prediction). This bounds the front from below
+beside full braking: a hidden car just ahead of an occluding truck cannot stand where the
+truck's braking distance puts the truck, nor emerge behind it. States the vehicle would run
+into are treated as pushed along at its speed (the upper bounds of position and speed include
+the vehicle's), which over-approximates the states it leaves possible and keeps the test
+monotone in the box. The kernels take the vehicle from the observed ones (``shield_of``), after
+cutting from each box the rears whose body would overlap an observed one (``trim_box``).
 
 After the rollout the ego stands still in Ω for ever: any pursuer not yet past its final
 occupancy can still drive into it and counts, except a follower braking behind it.
@@ -105,7 +108,7 @@ class Pursuer:
 class Shield:
     """An observed vehicle behind a box of pursuer states in the same lane (the kernels find
     it with ``shield_of``): no pursuer of the box can be overlapped by it, so their rears stay
-    ahead of its front, braking at most d_max, until the vehicle reaches the lane's end.
+    ahead of its front, braking at most d_obs, until the vehicle reaches the lane's end.
 
     Attributes:
         front: the vehicle's front at the rollout's start, lane arc length [m].

@@ -5,7 +5,7 @@ the route's cross-section.
 junction-internal ones included, or a same-direction neighbour to their left) and clear of
 every *foe* lane area; it has no lateral motion; braking at its limit its stopping path stays
 in such cells; it keeps a safe distance behind its observed leader in that slot, both braking
-to a stop (the leader at the ODD's d_max, from its predicted speed); and it is far enough into
+to a stop (the leader at the ODD's d_obs, from its predicted speed); and it is far enough into
 the lane under its rear that a follower entering that lane at top speed can stop behind it
 (``entry_distance``). The known policy that keeps the ego in Ω is that full stop: standing
 clear of every lane on which another vehicle could drive into its footprint, only a follower

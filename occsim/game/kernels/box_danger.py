@@ -81,7 +81,7 @@ def caught_while_moving(C, W, r, pth, box, shield, V, n_first, n_last):
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
-    dob = fp[P_D_OBS]   # the shielding vehicle brakes at most d_obs (docs/DESIGN.md §1.4)
+    dob = fp[P_D_OBS]   # the shielding vehicle brakes at most d_obs (docs/DESIGN.md §1.7)
     delay = fp[P_FOLLOW_DELAY]
     x0lo = p_lo + plen
     x0hi = p_hi + plen
@@ -162,7 +162,7 @@ def caught_when_stopped(C, W, r, pth, box, shield, V, nf):
     dt = fp[P_DT]
     a = fp[P_A_ODD]
     d = fp[P_D_ODD]
-    dob = fp[P_D_OBS]   # the shielding vehicle brakes at most d_obs (docs/DESIGN.md §1.4)
+    dob = fp[P_D_OBS]   # the shielding vehicle brakes at most d_obs (docs/DESIGN.md §1.7)
     delay = fp[P_FOLLOW_DELAY]
     x0lo = p_lo + plen
     x0hi = p_hi + plen

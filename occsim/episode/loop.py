@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from occsim.episode.consistency import SurpriseLog
-from occsim.episode.metrics import summarise
+from occsim.episode.metrics import overtake_time, summarise
 from occsim.episode.overlays import Overlays
 from occsim.episode.scene import SCENE_COLUMNS, scene_records
 from occsim.episode.sensing import ObservationTracker, SensorFrame, pursuer_mask, sense
@@ -90,17 +90,29 @@ def _scripted_route_s(route: Route, snap: Snapshot) -> dict[str, float]:
     return out
 
 
+def ahead_of_ego(route: Route, first: Snapshot, start_s: float) -> dict[str, float]:
+    """id -> length [m] of every scripted vehicle that started ahead of the ego on its route."""
+    lengths = dict(zip(first.others.ids, first.others.length))
+    return {k: float(lengths[k]) for k, s in _scripted_route_s(route, first).items() if s > start_s}
+
+
+def _ahead_row(route: Route, snap: Snapshot, ahead: dict[str, float]) -> list[float]:
+    """Route arc length of the centre of each of ``ahead`` now (NaN when off the corridor)."""
+    now = _scripted_route_s(route, snap)
+    return [now.get(k, math.nan) for k in ahead]
+
+
 def overtook(route: Route, first: Snapshot, last: Snapshot, start_s: float, end_s: float, end_l: float,
              ego_length: float, lane_half_free: float) -> bool | None:
     """Whether the ego passed every scripted vehicle that started ahead of it on its route and
-    ended back in its own lane; None when no scripted vehicle started ahead."""
-    before = {k: s for k, s in _scripted_route_s(route, first).items() if s > start_s}
-    if not before:
+    ended back in its own lane; None when no scripted vehicle started ahead (the condition of
+    ``metrics.overtake_time`` at the last tick)."""
+    ahead = ahead_of_ego(route, first, start_s)
+    if not ahead:
         return None
-    after = _scripted_route_s(route, last)
-    lengths = dict(zip(last.others.ids, last.others.length))
-    passed = all(k in after and end_s - ego_length / 2 > after[k] + lengths[k] / 2 for k in before)
-    return bool(passed and abs(end_l) <= lane_half_free)
+    t = overtake_time(np.zeros(1), np.array([end_s]), np.array([end_l]), ego_length, np.array([lane_half_free]),
+                      np.array([_ahead_row(route, last, ahead)]), np.array(list(ahead.values())))
+    return bool(math.isfinite(t))
 
 
 Observer = Callable[[Observation, PlanningContext], None]
@@ -149,6 +161,11 @@ class _Episode:
         self.rows: list[TraceRow] = []
         self.scene_rows: list[tuple] = []
         self.sumo_partners: set[str] = set()
+        # per tick, for overtake_time_s: where the scripted vehicles that started ahead are,
+        # and half the free width of the ego's lane
+        self.ahead = ahead_of_ego(ctx.route, self.first_snap, sc.ego.start_s)
+        self.ahead_rows: list[list[float]] = []
+        self.lane_half_free: list[float] = []
 
     def run(self) -> None:
         """Tick until the scenario's duration, the goal or the route's end."""
@@ -204,6 +221,9 @@ class _Episode:
         self.sumo_partners.update(snap.sumo_collisions)
         if self.record_scene:
             self.scene_rows.extend(scene_records(snap))
+        if self.ahead:
+            self.ahead_rows.append(_ahead_row(self.ctx.route, snap, self.ahead))
+            self.lane_half_free.append(self._lane_half_free(state.s))
         replanned = decision is not None and "nodes_expanded" in decision.info
         self.rows.append(TraceRow(
             t=snap.t, s=state.s, l=state.l, x=snap.ego.x, y=snap.ego.y, yaw=snap.ego.yaw, v_lon=state.v_lon,
@@ -242,16 +262,29 @@ class _Episode:
         else:
             self.hidden = self.hidden.step(dt, self.frame.cleared)
 
+    def _lane_half_free(self, s: float) -> float:
+        """Half the free width [m] of the ego's lane at route arc length ``s``."""
+        return (self.ctx.net.lane(self.ctx.route.lane_at(s)[0]).width - self.ctx.limits.width) / 2
+
+    def overtake_time(self, trace: pd.DataFrame) -> float:
+        """``metrics.overtake_time`` over the recorded ticks (NaN with nothing ahead)."""
+        if not self.ahead:
+            return math.nan
+        return overtake_time(trace["t"].to_numpy(), trace["s"].to_numpy(), trace["l"].to_numpy(),
+                             self.ctx.limits.length, np.array(self.lane_half_free), np.array(self.ahead_rows),
+                             np.array(list(self.ahead.values())))
+
     def summary(self, planner: str, seed: int, trace: pd.DataFrame) -> dict:
         ctx, sc, state = self.ctx, self.ctx.scenario, self.state
         route, net, limits = ctx.route, ctx.net, ctx.limits
         summary = {"scenario": sc.name, "variant": sc.variant, "planner": planner, "seed": int(seed)}
-        lane_half_free = (net.lane(route.lane_at(state.s)[0]).width - limits.width) / 2
+        lane_half_free = self._lane_half_free(state.s)
         summary.update(summarise(trace, start_s=sc.ego.start_s, goal_s=sc.ego.goal_s,
                                  junction_s=first_junction_s(route, net), crest_s=crest_s(route),
                                  ego_length=limits.length,
                                  overtaken=overtook(route, self.first_snap, self.snap, sc.ego.start_s, state.s,
-                                                    state.l, limits.length, lane_half_free)))
+                                                    state.l, limits.length, lane_half_free),
+                                 overtaken_time_s=self.overtake_time(trace)))
         hit_ids = [c for c in trace["collision_with"] if c]
         summary["collision_with"] = hit_ids[0] if hit_ids else ""
         summary["sumo_collisions"] = len(self.sumo_partners)

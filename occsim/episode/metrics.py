@@ -30,8 +30,37 @@ def max_standstill(t: np.ndarray, v: np.ndarray, before_goal: np.ndarray) -> flo
     return float(best)
 
 
+def overtake_time(t: np.ndarray, ego_s: np.ndarray, ego_l: np.ndarray, ego_length: float,
+                  lane_half_free: np.ndarray, ahead_s: np.ndarray, ahead_length: np.ndarray) -> float:
+    """First time [s] at which the overtake is complete, NaN if it never is (``overtake_time_s``).
+
+    Complete means (the condition of ``overtake_completed``): the ego's rear is past the front
+    of every scripted vehicle that started ahead of it on its route, and the ego is back in
+    its lane (``|l| <= lane_half_free``).
+
+    Args:
+        t: tick times [s], shape (T,).
+        ego_s: ego centre arc length along the route [m], shape (T,).
+        ego_l: ego lateral offset [m], shape (T,).
+        ego_length: ego length [m].
+        lane_half_free: half the free width of the ego's lane at each tick [m] (lane width
+            less the ego's, halved), shape (T,).
+        ahead_s: route arc length of the centre of each vehicle that started ahead [m], shape
+            (T, V); NaN at ticks where it is not on the route corridor (it does not count as
+            passed there).
+        ahead_length: those vehicles' lengths [m], shape (V,).
+    """
+    ahead_s = np.asarray(ahead_s, dtype=float).reshape(len(t), -1)
+    fronts = ahead_s + np.asarray(ahead_length, dtype=float) / 2
+    with np.errstate(invalid="ignore"):
+        passed = np.all((np.asarray(ego_s, dtype=float)[:, None] - ego_length / 2) > fronts, axis=1)
+    in_lane = np.abs(np.asarray(ego_l, dtype=float)) <= np.asarray(lane_half_free, dtype=float)
+    return _first_time(np.asarray(t, dtype=float), passed & in_lane)
+
+
 def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s: float | None,
-              crest_s: float | None, ego_length: float, overtaken: bool | None) -> dict:
+              crest_s: float | None, ego_length: float, overtaken: bool | None,
+              overtaken_time_s: float = float("nan")) -> dict:
     """Summary fields of docs/DESIGN.md §6.1 computable from the trace and route facts.
 
     Args:
@@ -39,6 +68,7 @@ def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s:
         crest_s: path arc length of the route's highest point (None if flat).
         overtaken: whether a scripted vehicle that started ahead ended behind the ego with the
             ego back in its lane (None if the scenario has no scripted vehicle ahead).
+        overtaken_time_s: the first time [s] that held (``overtake_time``; NaN if never).
     """
     t = trace["t"].to_numpy()
     s = trace["s"].to_numpy()
@@ -94,4 +124,5 @@ def summarise(trace: pd.DataFrame, *, start_s: float, goal_s: float, junction_s:
     else:
         out["speed_at_crest_mps"] = float("nan")
     out["overtake_completed"] = overtaken
+    out["overtake_time_s"] = float(overtaken_time_s)
     return out

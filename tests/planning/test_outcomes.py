@@ -74,7 +74,8 @@ def test_junction_early_pursuer_hybrid_then_proceeds():
 
 @pytest.mark.parametrize("scenario", ["overtake_complete", "overtake_abort"])
 def test_overtaking_baseline_stays_behind_the_truck(scenario):
-    assert outcome(scenario, "baseline")["overtake_completed"] is False
+    s = outcome(scenario, "baseline")
+    assert s["overtake_completed"] is False and math.isnan(s["overtake_time_s"])
 
 
 def test_overtaking_late_oncoming_hybrid_completes():
@@ -83,6 +84,15 @@ def test_overtaking_late_oncoming_hybrid_completes():
     s = outcome("overtake_complete", "hybrid")
     assert s["overtake_completed"] is True and s["max_lateral_m"] > 3.0 and not s["collided"]
     assert s["closed_loop_ticks"] == 0 and s["plan_verify_failures"] == 0
+    # time to pass: the first tick back in its lane (|l| <= (3.5 m - 1.8 m) / 2) ahead of the truck, which
+    # starts 10 m ahead at 12 m/s: its 12 m and the ego's 4.5 m to clear as well, at a closing
+    # speed of at most the ego's top speed less 12 m/s; and within the episode
+    tr = episode("overtake_complete", "hybrid").trace
+    t_pass = s["overtake_time_s"]
+    assert 26.5 / (s["max_speed_mps"] - 12.0) < t_pass <= s["sim_time_s"]
+    at = tr.index[np.isclose(tr["t"], t_pass)][0]
+    # the tick before, it was still out (it cannot be in its lane beside the truck)
+    assert abs(tr.loc[at, "l"]) <= 0.85 < abs(tr.loc[at - 1, "l"]) and tr.loc[:at, "l"].abs().max() > 3.0
 
 
 def test_overtaking_under_the_default_observed_braking_bound_the_pass_is_not_provable():
@@ -90,6 +100,7 @@ def test_overtaking_under_the_default_observed_braking_bound_the_pass_is_not_pro
     it, and no escape from beside it is proven: the hybrid pulls out but does not pass."""
     s = outcome("overtake_complete", "hybrid", ("odd.d_obs=4",))
     assert s["overtake_completed"] is False and not s["collided"] and s["max_lateral_m"] > 3.0
+    assert math.isnan(s["overtake_time_s"])
 
 
 @pytest.mark.parametrize("planner", SAFE)
@@ -109,7 +120,7 @@ def test_overtaking_a_car_hidden_ahead_of_the_truck_brakes_and_the_truck_with_it
 
 def test_overtaking_early_oncoming_hybrid_edges_out_and_aborts():
     s = outcome("overtake_abort", "hybrid")
-    assert s["max_lateral_m"] > 0.5 and s["overtake_completed"] is False
+    assert s["max_lateral_m"] > 0.5 and s["overtake_completed"] is False and math.isnan(s["overtake_time_s"])
     assert s["pursuer_detected_time_s"] < 10.0  # seen while edging out (NaN if never)
 
 

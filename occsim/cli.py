@@ -124,11 +124,11 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
-    from occsim.reporting.paper import DEFAULT_OUT, PAPER_TOML, SWEEP_TOML, run_paper
+    from occsim.reporting.paper import D_OBS_TOML, DEFAULT_OUT, PAPER_TOML, SWEEP_TOML, run_paper
 
     result = run_paper(_runner_factory(args)(), Path(args.out) if args.out else DEFAULT_OUT,
                        Path(args.experiment) if args.experiment else PAPER_TOML,
-                       None if args.no_sweep else SWEEP_TOML,
+                       None if args.no_sweep else SWEEP_TOML, None if args.no_sweep else D_OBS_TOML,
                        progress=not args.no_progress, animate=not args.no_animation, fresh=args.fresh)
     main_batch = result.batches[0]
     print(f"paper: {len(main_batch.table)} runs, {main_batch.errors} errors; "
@@ -236,7 +236,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_runner_options(pp)
     pp.add_argument("--out", help="output folder (default results/paper)")
     pp.add_argument("--experiment", help="experiment TOML (default: the built-in paper.toml)")
-    pp.add_argument("--no-sweep", action="store_true", help="skip the traffic density sweep")
+    pp.add_argument("--no-sweep", action="store_true", help="skip the sweeps (traffic density, d_obs)")
     pp.add_argument("--no-animation", action="store_true", help="skip the bird's-eye GIFs and snapshots")
     pp.set_defaults(func=_cmd_paper)
 

@@ -27,7 +27,8 @@ def new_figure(width_in: float, height_in: float):
     return fig
 
 
-def _style(planner: str) -> dict:
+def planner_style(planner: str) -> dict:
+    """Colour, line style and legend label of a planner (black dotted for a plug-in)."""
     return PLANNER_STYLE.get(planner, {"color": "black", "linestyle": ":", "label": planner})
 
 
@@ -42,11 +43,11 @@ def draw_velocity_progress(ax, traces: dict[str, pd.DataFrame], title: str) -> N
         tr = traces[planner]
         progress = tr["s"].to_numpy(dtype=float) - float(tr["s"].iloc[0])
         v = speed_of(tr)
-        ax.plot(progress, v, **_style(planner))
+        ax.plot(progress, v, **planner_style(planner))
         hit = np.flatnonzero(tr["collided"].to_numpy(dtype=bool))
         if len(hit):
             ax.plot(progress[hit[0]], v[hit[0]], marker="x", markersize=10, markeredgewidth=2,
-                    color=_style(planner)["color"], linestyle="none")
+                    color=planner_style(planner)["color"], linestyle="none")
     ax.set_title(title, fontsize=10)
     ax.set_xlabel("progress along route [m]")
     ax.set_ylabel("speed [m/s]")
@@ -115,7 +116,7 @@ def sweep_figure(runs: pd.DataFrame, param: str, path: Path,
             for planner, g in sc.groupby("planner", sort=False):
                 stats = g.assign(_y=g[metric].astype(float)).groupby(col)["_y"].agg(["mean", "min", "max"])
                 stats = stats.sort_index()
-                style = _style(planner)
+                style = planner_style(planner)
                 ax.errorbar(stats.index.to_numpy(dtype=float), stats["mean"],
                             yerr=[stats["mean"] - stats["min"], stats["max"] - stats["mean"]], marker="o",
                             capsize=3, color=style["color"], linestyle=style["linestyle"], label=style["label"])

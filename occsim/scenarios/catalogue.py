@@ -33,7 +33,7 @@ def networks_dir() -> Path:
 
 def experiment_path(name: str) -> Path:
     """A built-in experiment or campaign file that a command defaults to (``paper``,
-    ``density_sweep``, ``campaign``)."""
+    ``density_sweep``, ``d_obs_sweep``, ``campaign``)."""
     return _data_dir("experiments") / f"{name}.toml"
 
 

@@ -36,14 +36,32 @@ duration_s = 1.0
 "traffic.density_scale" = [0.5, 1.5]
 """
 
+TINY_D_OBS = """
+name = "tiny_d_obs"
+planners = ["naive"]
+seeds = 1
+scenarios = ["overtake_abort"]
+[set]
+duration_s = 1.0
+[sweep]
+"odd.d_obs" = [0.0, 2.0]
+"""
+
 
 def test_paper_job_writes_table_findings_figures_and_readme(experiment_file, tmp_path):
     out = tmp_path / "paper"
     result = run_paper(ProcessRunner(2), out, experiment_file(TINY_PAPER, "p.toml"),
-                       experiment_file(TINY_SWEEP, "s.toml"), progress=False)
+                       experiment_file(TINY_SWEEP, "s.toml"), experiment_file(TINY_D_OBS, "d.toml"), progress=False)
     runs = pd.read_parquet(out / "runs.parquet")
     assert len(runs) == 2 and (runs["status"] == "ok").all()
     assert len(pd.read_parquet(out / "density_sweep" / "runs.parquet")) == 2
+    d_obs_runs = pd.read_parquet(out / "d_obs_sweep" / "runs.parquet")
+    assert sorted(d_obs_runs["param.odd.d_obs"]) == [0.0, 2.0] and (d_obs_runs["status"] == "ok").all()
+    d_obs = pd.read_csv(out / "d_obs_sweep.csv")
+    assert list(d_obs["d_obs"]) == [0.0, 2.0] and list(d_obs["completed"]) == [0.0, 0.0]  # 1 s: no pass
+    assert list(d_obs["min_gap_to_pursuer_m"]) == pytest_approx(list(d_obs_runs.sort_values(
+        "param.odd.d_obs")["min_gap_to_pursuer_m"]))
+    assert d_obs["overtake_time_s"].isna().all() and d_obs_runs["overtake_time_s"].isna().all()
     summary = pd.read_csv(out / "summary.csv")
     assert list(summary["runs"]) == [1, 1]
     assert summary.set_index("scenario").loc["summit", "progress_mean_m"] == pytest_approx(
@@ -51,7 +69,8 @@ def test_paper_job_writes_table_findings_figures_and_readme(experiment_file, tmp
     readme = (out / "README.md").read_text()
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", readme)
     assert images == ["figures/velocity_summit.png", "figures/velocity_overtake_abort.png",
-                      "figures/episode_overtake_abort_naive.gif", "figures/sweep_traffic_density_scale.png"]
+                      "figures/episode_overtake_abort_naive.gif", "figures/sweep_traffic_density_scale.png",
+                      "figures/sweep_d_obs.png"]
     for rel in images:
         with Image.open(out / rel) as im:
             assert im.size[0] > 0 and im.size[1] > 0
@@ -67,6 +86,7 @@ def test_paper_job_writes_table_findings_figures_and_readme(experiment_file, tmp
     # no hybrid or baseline runs: their claims stay pending, never passed
     assert set(result.findings.loc[result.findings["claim"].str.contains("hybrid|baseline"), "holds"]) == {"pending"}
     assert (out / "findings.md").exists() and "## The paper's findings" in readme
+    assert "2 runs in `d_obs_sweep/` (0 errors)" in readme and (out / "d_obs_sweep.md").exists()
 
 
 def pytest_approx(x):
@@ -112,3 +132,4 @@ def test_findings_and_readme_on_a_hand_made_table(tmp_path):
     assert f"- `baseline` (1 run): {missing}" in text
     assert "![velocity_summit](figures/velocity_summit.png)" in text
     assert "| junction_pass_traffic | hybrid passes" in text and "hybrid 0.00, baseline 1.00" in text
+

@@ -133,3 +133,14 @@ def test_findings_and_readme_on_a_hand_made_table(tmp_path):
     assert "![velocity_summit](figures/velocity_summit.png)" in text
     assert "| junction_pass_traffic | hybrid passes" in text and "hybrid 0.00, baseline 1.00" in text
 
+
+def test_the_paper_animates_the_late_overtake_and_keeps_its_traces():
+    """The pass of overtake_complete is in results/paper: a GIF for hybrid and baseline (their
+    runs keep scene and trace) and the velocity figure (every first seed keeps its trace)."""
+    from occsim.batch.grid import load_experiment
+    from occsim.reporting.paper import PAPER_TOML
+
+    exp = load_experiment(PAPER_TOML)
+    assert "overtake_complete" in exp.animate
+    kept = {r.planner: (r.keep_trace, r.keep_scene) for r in exp.runs if r.scenario == "overtake_complete"}
+    assert kept["hybrid"] == (True, True) and kept["baseline"] == (True, True)

@@ -11,6 +11,8 @@ from occsim.game.danger import RolloutOccupancy, Shield
 
 
 def _dmin(v, t, d):
+    if d <= 0.0:
+        return v * t
     return v * t - 0.5 * d * t * t if t < v / d else v * v / (2 * d)
 
 

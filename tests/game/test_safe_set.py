@@ -72,7 +72,7 @@ def test_junction_stopping_before_the_creep_line_not_past_it():
 def _closest_gap_when_both_brake(gap, v_ego, v_lead, d_ego, d_lead, dt=1e-3):
     """Smallest bumper gap while the ego brakes at d_ego and its leader at d_lead, by steps."""
     xe, xl, ve, vl, low = 0.0, gap, v_ego, v_lead, gap
-    while ve > 0 or vl > 0:
+    while ve > 0 or (vl > 0 and d_lead > 0):
         ve1, vl1 = max(ve - d_ego * dt, 0.0), max(vl - d_lead * dt, 0.0)
         xe, xl = xe + 0.5 * (ve + ve1) * dt, xl + 0.5 * (vl + vl1) * dt
         ve, vl = ve1, vl1
@@ -97,6 +97,14 @@ def test_leader_gap_is_both_braking_distance(v_ego, v_lead):
         gap = need + ctx.manoeuvres.lead_margin + extra
         truck = Observed.on_lanes(ctx.graph, ["truck"], [k], [s_ego + 2.25 + gap + 6.0], [v_lead], [12.0], [2.5])
         assert inv_safe_state(EgoState(s_ego, 0.0, v_ego), truck, ctx) is expect
+
+
+@pytest.mark.parametrize("v_ego,v_lead", [(20.0, 12.0), (12.0, 12.0), (12.0, 0.0)])
+def test_the_leader_gap_of_a_leader_that_never_brakes(v_ego, v_lead):
+    """d_obs = 0: the leader keeps its speed, and the gap is what the ego needs to slow to it."""
+    need = safe_follow_gap(v_ego, v_lead, 8.0, 0.0)
+    assert need == pytest.approx(max(0.0, (v_ego - v_lead) ** 2 / 16.0))
+    assert _closest_gap_when_both_brake(need + 1e-3, v_ego, v_lead, 8.0, 0.0) >= 0.0
 
 
 def test_kernel_omega_implies_exact_omega():

@@ -95,6 +95,13 @@ def test_overtaking_late_oncoming_hybrid_completes():
     assert abs(tr.loc[at, "l"]) <= 0.85 < abs(tr.loc[at - 1, "l"]) and tr.loc[:at, "l"].abs().max() > 3.0
 
 
+def test_overtaking_with_an_observed_braking_bound_of_zero_runs():
+    """d_obs = 0 (the truck never brakes, the sweep's first point) is a valid ODD: the game's
+    braking bounds take it without dividing by it."""
+    s = outcome("overtake_complete", "hybrid", ("odd.d_obs=0", "duration_s=3"))
+    assert s["sim_time_s"] == pytest.approx(3.0) and not s["collided"]
+
+
 def test_overtaking_under_the_default_observed_braking_bound_the_pass_is_not_provable():
     """With d_obs at its default 4 m/s^2 the truck may slow by 4 m/s^2 for a car hidden ahead of
     it, and no escape from beside it is proven: the hybrid pulls out but does not pass."""

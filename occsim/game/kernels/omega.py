@@ -13,15 +13,18 @@ from occsim.game.kernels.context import (G_DL, G_DS, G_L0, G_NL, G_NS, G_S0, P_A
 @njit(cache=True)
 def safe_follow_gap(ve, vl, de, dl):
     """Smallest bumper gap for which an ego braking at ``de`` behind a leader braking at ``dl``
-    (both from now) never touches it [m]."""
+    (both from now) never touches it [m]. ``dl = 0``: a leader that never brakes (ODD
+    d_obs = 0)."""
     te = ve / de
-    tl = vl / dl
+    tl = vl / dl if dl > 0.0 else np.inf
     ts = te
     if abs(de - dl) > 1e-12 and (ve - vl) / (de - dl) > 0.0:
         ts = (ve - vl) / (de - dl)
     need = 0.0
     for q in range(3):
         t = te if q == 0 else (tl if q == 1 else ts)
+        if t == np.inf:
+            continue
         xe = ve * t - 0.5 * de * t * t if t < te else ve * ve / (2 * de)
         xl = vl * t - 0.5 * dl * t * t if t < tl else vl * vl / (2 * dl)
         need = max(need, xe - xl)

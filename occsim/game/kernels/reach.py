@@ -17,7 +17,10 @@ NO_SHIELD = (-INF, 0.0, INF)
 
 @njit(cache=True, inline="always")
 def dmin_(v, t, d):
-    """Displacement after t under full braking from speed v [m]."""
+    """Displacement after t under full braking at d from speed v [m] (d = 0: no braking, as
+    an observed vehicle under the ODD's d_obs = 0)."""
+    if d <= 0.0:
+        return v * t
     if t < v / d:
         return v * t - 0.5 * d * t * t
     return v * v / (2.0 * d)

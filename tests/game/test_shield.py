@@ -62,3 +62,33 @@ def test_rollouts_cleared_by_the_shield_survive_pursuers_that_respect_it():
     # the strategies that respect the shield are most of them, also where it decides
     assert possible.mean() > 0.5 and possible[decided].mean() > 0.15, (possible.mean(), possible[decided].mean())
     assert not hit.any(), [(egos[i], mans[i]) for i in np.nonzero(hit.any(axis=1))[0][:3]]
+
+
+def test_the_overlap_cut_removes_only_rears_that_overlap_every_possible_truck_body():
+    """``trim_box`` against brute force: a truck observed dt ago at (centre c, speed u) is now
+    anywhere between braking at d_obs and keeping its speed; a pursuer rear r is impossible only
+    if its body overlaps the truck's at every one of those positions. Every possible rear of
+    the box must survive the cut, and the cut must take something (the wedge case)."""
+    from occsim.game.kernels.reach import trim_box
+
+    rng = np.random.default_rng(7)
+    ctx = context("overtake")
+    k = ctx.graph.index("E0_0")
+    d_obs, plen, cut = ctx.odd.d_obs, L_MIN, 0
+    for _ in range(400):
+        c, u, L, dt = float(rng.uniform(100, 900)), float(rng.uniform(0, 20)), float(rng.choice([4.5, 12.0])), \
+            float(rng.choice([0.0, 0.1, 0.5, 2.0]))
+        truck = Observed.on_lanes(ctx.graph, ["truck"], [k], [c], [u], [L], [2.5], t=0.0)
+        o = ctx.kernel_observed(truck, dt)
+        lo, hi = sorted(rng.uniform(c - L - 5, c + L + 5, 2))
+        tlo, thi = trim_box(o, k, lo, hi, plen, d_obs)
+        # the truck's possible centres now: braking at d_obs for some part of dt, or not at all
+        brake = np.linspace(0.0, d_obs, 41)
+        tb = np.minimum(dt, np.where(brake > 0, u / np.maximum(brake, 1e-12), np.inf))
+        centres = c + u * tb - 0.5 * brake * tb ** 2 + np.where(dt > tb, 0.0, 0.0)
+        for r in np.linspace(lo, hi, 60):
+            possible = np.any((r + plen <= centres - L / 2 + 1e-9) | (r >= centres + L / 2 - 1e-9))
+            if possible:
+                assert tlo - 1e-6 <= r <= thi + 1e-6, (c, u, L, dt, lo, hi, tlo, thi, r)
+        cut += (tlo > lo + 1e-9) or (thi < hi - 1e-9)
+    assert cut > 50

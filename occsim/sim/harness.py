@@ -30,7 +30,7 @@ EGO_ID = "ego"
 SCRIPTED_SPEED_MODE = 0b00111
 #: SUMO's car following needs a positive decel; d_obs = 0 still counts any braking [m/s^2]
 MIN_SUMO_DECEL = 0.1
-#: how far behind a pursuer the harness looks for a vehicle that follows it [m]
+#: how far the harness looks for a vehicle following a pursuer, or for a leader [m]
 FOLLOWER_LOOKBACK_M = 200.0
 #: braking above d_obs by less than this is SUMO's rounding, not a violation [m/s^2]
 DECEL_TOL_MPS2 = 0.05
@@ -292,26 +292,26 @@ class Harness:
         self._drive_pursuers(self.time, last)
         self.move_ego(cmd)
         self.ls.simulationStep()
-        self._count_decel_violations()
-        return self.snapshot()
+        snap = self.snapshot()
+        self._count_decel_violations(snap)
+        return snap
 
-    def _count_decel_violations(self) -> None:
+    def _count_decel_violations(self, snap: Snapshot) -> None:
         """Every vehicle other than the ego, the pursuers and the parked ones that braked
         harder than d_obs over the last step without the ego as its leader (then the follower
         duty, up to d_max, binds it) counts once per step: the run left the ODD's world
-        (``obs_decel_violations``)."""
-        ls, odd = self.ls, self.scenario.odd
+        (``obs_decel_violations``). Speeds come from the step's snapshot; SUMO is asked for a
+        leader only when one braked that hard."""
+        ls, odd, others = self.ls, self.scenario.odd, snap.others
         speeds = {}
-        for vid in ls.vehicle.getIDList():
-            kind = self.kinds.get(vid, VehicleKind.BACKGROUND)
-            if vid == EGO_ID or kind in (VehicleKind.PURSUER, VehicleKind.PARKED):
+        for vid, kind, v in zip(others.ids, others.kind, others.speed.tolist()):
+            if kind in (VehicleKind.PURSUER, VehicleKind.PARKED):
                 continue
-            v = ls.vehicle.getSpeed(vid)
             speeds[vid] = v
             before = self._prev_speed.get(vid)
             if before is None or (before - v) / self.dt <= odd.d_obs + DECEL_TOL_MPS2:
                 continue
-            leader = ls.vehicle.getLeader(vid, 0.0)
+            leader = ls.vehicle.getLeader(vid, FOLLOWER_LOOKBACK_M)
             if leader and leader[0] == EGO_ID:
                 continue
             self.obs_decel_violations += 1

@@ -84,7 +84,7 @@ def observed_body(o, q, d_obs):
     prediction), so its front is at least where braking at d_obs puts it and its rear at most
     where its constant speed does [m, m, m/s]."""
     half = 0.5 * o.length[q]
-    front = o.s[q] + dmin_(o.v[q], o.dt, d_obs) + half if d_obs > 0.0 else o.s[q] + o.v[q] * o.dt + half
+    front = o.s[q] + dmin_(o.v[q], o.dt, d_obs) + half
     rear = o.s[q] + o.v[q] * o.dt - half
     return front, rear, max(o.v[q] - d_obs * o.dt, 0.0)
 

@@ -149,6 +149,8 @@ class GameContext:
             OS=np.zeros((n_t, 0)), OL=np.zeros((n_t, 0)), OK=np.zeros((n_t, 0), dtype=np.bool_),
             OX=np.zeros((n_t, 0)), OY=np.zeros((n_t, 0)), OH=np.zeros((n_t, 0)), OC=np.zeros((n_t, 0)),
             OSN=np.zeros((n_t, 0)),
+            OSB=np.zeros((n_t, 0)), OKB=np.zeros((n_t, 0), dtype=np.bool_), OXB=np.zeros((n_t, 0)),
+            OYB=np.zeros((n_t, 0)), OHB=np.zeros((n_t, 0)), OCB=np.zeros((n_t, 0)), OSNB=np.zeros((n_t, 0)),
             OCC_LO=np.zeros((n_m, nk, n_t)), OCC_HI=np.zeros((n_m, nk, n_t)),
             OCC_PRES=np.zeros((n_m, nk, n_t), dtype=np.uint8), OCC_CERT=np.zeros((n_m, nk, n_t)),
             WIN=np.zeros((n_m, nk, R.N_WIN), dtype=np.int64), need=np.zeros(nk, dtype=np.uint8),
@@ -179,21 +181,28 @@ class GameContext:
         return KC.KernelObserved(lane=o.lane, s=o.lane_s, v=o.speed, length=o.length, width=o.width,
                                 x=o.x, y=o.y, yaw=o.yaw, dt=dt)
 
-    def observed_route_s(self, observed: Observed, t: float) -> list[tuple[float, bool]]:
-        """Route arc length of each observed vehicle predicted to time t (ok False off-route)."""
-        return [(s, ok) for s, _, ok in self.observed_route_sl(observed, t)]
+    def observed_route_s(self, observed: Observed, t: float, braking: float | None = None) -> list[tuple[float, bool]]:
+        """Route arc length of each observed vehicle predicted to time t (ok False off-route);
+        ``braking``: braking at that rate [m/s^2] since its observation, not at constant speed."""
+        return [(s, ok) for s, _, ok in self.observed_route_sl(observed, t, braking)]
 
-    def observed_route_sl(self, observed: Observed, t: float) -> list[tuple[float, float, bool]]:
+    def observed_route_sl(self, observed: Observed, t: float,
+                          braking: float | None = None) -> list[tuple[float, float, bool]]:
         """Route Frenet (s, l) of each observed vehicle's centre predicted to time t (ok False
-        off-route)."""
+        off-route), at constant speed or, with ``braking``, braking at that rate [m/s^2]."""
         out = []
+        tau = t - observed.t
         for q in range(len(observed)):
             k = int(observed.lane[q])
             if k < 0:
                 out.append((0.0, 0.0, False))
                 continue
-            sig = observed.lane_s[q] + observed.speed[q] * (t - observed.t)
-            s, l, ok = KC.route_coords(self.kernel, k, sig)
+            v = float(observed.speed[q])
+            if braking is None or braking <= 0.0:
+                run = v * tau
+            else:
+                run = v * tau - 0.5 * braking * tau * tau if tau < v / braking else v * v / (2 * braking)
+            s, l, ok = KC.route_coords(self.kernel, k, observed.lane_s[q] + run)
             out.append((float(s), float(l), bool(ok)))
         return out
 

@@ -15,9 +15,11 @@ class Observed:
     (footprint centres, SI units). A planner's ``Observation`` holds two of them (obstacles,
     and every detected vehicle); the game's kernels read them as they are.
 
-    Prediction model (what the closed-loop game assumes of them): each vehicle keeps its
-    current speed along its current lane's centreline, continuing straight past the lane's
-    end; a vehicle off the lane graph (``lane == -1``) keeps its speed along its heading.
+    Prediction model (what the closed-loop game assumes of them): each vehicle drives along its
+    current lane's centreline, continuing straight past the lane's end (a vehicle off the lane
+    graph, ``lane == -1``, along its heading), anywhere between braking at the ODD's ``d_obs``
+    since the snapshot and keeping its current speed: ``predict`` gives the constant-speed end,
+    and the checks take the whole interval.
 
     Attributes:
         ids: vehicle ids.
@@ -98,6 +100,23 @@ class Observed:
         """Positions (x, y) after driving straight along the current heading for ``tau`` [s]
         (a float, or an array of shape (T, 1) for T times at once: (T, N) each)."""
         return self.x + self.speed * tau * np.cos(self.yaw), self.y + self.speed * tau * np.sin(self.yaw)
+
+    def straight_reach(self, tau, braking: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The box each vehicle may occupy after ``tau`` [s] straight along its heading, if it
+        brakes at most ``braking`` [m/s^2] and never speeds up: centre (x, y) and length [m],
+        covering it from where braking since now puts it to where its constant speed does.
+        ``tau`` as in ``straight_ahead``."""
+        tau = np.asarray(tau, dtype=float)
+        far = self.speed * tau
+        if braking <= 0.0:
+            near = far
+        else:
+            t_stop = self.speed / braking
+            near = np.where(tau < t_stop, self.speed * tau - 0.5 * braking * tau * tau,
+                            self.speed * t_stop / 2)
+        mid = 0.5 * (near + far)
+        return (self.x + mid * np.cos(self.yaw), self.y + mid * np.sin(self.yaw),
+                self.length + (far - near))
 
     def without(self, vehicle_id: str | None) -> "Observed":
         """The same vehicles minus one id (no change when the id is absent or None)."""

@@ -326,14 +326,24 @@ def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> 
     if not under or all(rear < lane_start_s(net, route, lid) + entry_distance(net, lid, ctx.odd, ctx.danger.follower_delay)
                         for lid in under):
         return False
-    for q, (s_o, ok) in enumerate(ctx.observed_route_s(observed, ego.t) if observed is not None else ()):
+    if observed is None:
+        return True
+    # each leader anywhere between braking at d_obs since its observation and constant speed:
+    # a follower only if even its furthest position is behind, the gap from its nearest one
+    # at its lowest speed
+    far = ctx.observed_route_s(observed, ego.t)
+    near = ctx.observed_route_s(observed, ego.t, braking=ctx.odd.d_obs)
+    for q, ((s_far, ok_far), (s_near, ok_near)) in enumerate(zip(far, near)):
         k = int(observed.lane[q])
-        if not ok or k < 0 or ctx.lane_slot[k] != slot:
+        if k < 0 or ctx.lane_slot[k] != slot or not (ok_far or ok_near):
             continue
-        if s_o + observed.length[q] / 2 <= ego.s - lim.length / 2:
+        if ok_far and s_far + observed.length[q] / 2 <= ego.s - lim.length / 2:
             continue
-        gap = s_o - observed.length[q] / 2 - (ego.s + lim.length / 2)
-        need = safe_follow_gap(ego.v_lon, float(observed.speed[q]), -lim.a_lon_min, ctx.odd.d_obs)
+        if not ok_near:
+            return False
+        gap = s_near - observed.length[q] / 2 - (ego.s + lim.length / 2)
+        v_low = max(float(observed.speed[q]) - ctx.odd.d_obs * (ego.t - observed.t), 0.0)
+        need = safe_follow_gap(ego.v_lon, v_low, -lim.a_lon_min, ctx.odd.d_obs)
         if gap < need + ctx.manoeuvres.lead_margin:
             return False
     return True

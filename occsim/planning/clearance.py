@@ -31,11 +31,12 @@ class EdgeChecker:
         self.boxes = np.zeros((n_ticks, max(len(o), 1), K.CORNERS, 2))
         self.n_boxes = np.zeros(n_ticks, dtype=np.int64)
         if len(o):
-            # Observed.predict's straight-line prediction, for every tick at once
-            x, y = o.straight_ahead((np.arange(n_ticks) * TICK_S)[:, None])
+            # straight along each heading, anywhere from braking at d_obs to constant speed
+            # (the game's prediction interval), for every tick at once
+            x, y, length = o.straight_reach((np.arange(n_ticks) * TICK_S)[:, None], ctx.odd.d_obs)
             shape = x.shape
             self.boxes[:, :len(o)] = rectangle_corners(
-                x.ravel(), y.ravel(), np.broadcast_to(o.yaw, shape).ravel(), np.broadcast_to(o.length, shape).ravel(),
+                x.ravel(), y.ravel(), np.broadcast_to(o.yaw, shape).ravel(), length.ravel(),
                 np.broadcast_to(o.width, shape).ravel()).reshape(shape + (K.CORNERS, 2))
             self.n_boxes[:] = len(o)
         path = ctx.route.path

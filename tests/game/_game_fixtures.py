@@ -20,10 +20,13 @@ SCENES = {"summit": ("blind_summit", ["E0"]), "junction": ("t_junction", ["S2J",
 
 
 @lru_cache(maxsize=None)
-def context(scene: str) -> GameContext:
+def context(scene: str, d_obs: float | None = None) -> GameContext:
+    """The game context of a scene, on the default ODD or with its ``d_obs`` replaced."""
+    from occsim.odd import ODD
+
     name, edges = SCENES[scene]
     net = load_network(NETS / name / f"{name}.net.xml")
-    return GameContext.build(net, build_route(net, edges))
+    return GameContext.build(net, build_route(net, edges), odd=ODD(d_obs=d_obs))
 
 
 def shadows(ctx: GameContext, rows) -> ShadowArrays:
@@ -139,7 +142,7 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
                      front0: np.ndarray, v0: np.ndarray, length: np.ndarray, width: np.ndarray,
                      accel: np.ndarray, vcap: np.ndarray, dt: float, t_end: np.ndarray,
                      follower: str = "as_needed", floor: tuple[np.ndarray, np.ndarray] | None = None,
-                     with_possible: bool = False):
+                     with_possible: bool = False, hug_floor: bool = False):
     """Execute manoeuvres against pursuers and report collisions.
 
     Pair i: the ego from ego0[i] executing man[i] (a Manoeuvre, closed form) until t_end[i];
@@ -153,7 +156,11 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     an observed vehicle ahead of which pair i's pursuer starts, front f0[i] at speed u[i] on its
     first lane, braking at the ODD's d_obs (an admissible pursuer never forces it harder);
     strategies that would let it fall behind that front are impossible and never count as hits (unless it is braking as the ego's follower); with
-    ``with_possible`` the (N, S) mask of the others is returned too. Returns (N, S): the footprints overlapped at some sample time.
+    ``with_possible`` the (N, S) mask of the others is returned too. ``hug_floor``: such a
+    strategy is not discarded but held at the floor instead (the pursuer brakes as hard as it
+    can without forcing the vehicle behind it past d_obs: the extremal admissible pursuer).
+    Returns (N, S): the footprints overlapped at some sample time (never by an impossible
+    strategy).
     """
     lim: EgoLimits = ctx.limits
     d = ctx.odd.d_max
@@ -209,7 +216,7 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
             brake = duty & (stop_p >= gap + ve ** 2 / (2 * d) - 0.05)
         v_new = np.where(brake, np.maximum(v - d * dt, 0.0), v_next)
         x = x + 0.5 * (v + v_new) * dt
-        v = v_new
+        v_old, v = v, v_new
         if floor is not None:
             # the vehicle brakes as hard as the ODD allows it (d_obs): the lowest front the shield admits;
             # a trajectory that falls behind it does not exist (the vehicle would run into it),
@@ -218,7 +225,16 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
             tk = t[k] + dt
             u, dob = floor[1], ctx.odd.d_obs
             f = (floor[0] + np.where(tk < u / dob, u * tk - 0.5 * dob * tk * tk, u * u / (2 * dob)))[:, None] + length[:, None]
-            impossible |= (x < f - 1e-9) & ~duty
+            below = (x < f - 1e-9) & ~duty
+            if hug_floor:
+                # held at the floor: at its speed, which it must reach within a_max (else the
+                # pursuer cannot keep ahead of the vehicle and the state is not admissible)
+                fv = np.maximum(u - dob * tk, 0.0)[:, None]
+                impossible |= below & (fv > v_old + ctx.odd.a_max * dt + 1e-9)
+                x = np.where(below, f, x)
+                v = np.where(below, np.maximum(v, fv), v)
+            else:
+                impossible |= below
     if floor is not None:
         hit &= ~impossible
     return (hit, ~impossible) if with_possible else hit

@@ -86,11 +86,21 @@ def test_feasible_rollouts_respect_limits_and_end_in_omega():
     assert n_feas > 80
 
 
+def _truck_reach(x0, v, d_obs, t):
+    """Centre and length of the box the truck (12 m, heading +x) may occupy at times t: from
+    braking at d_obs since t = 0 to keeping its speed [m]."""
+    far = v * t
+    near = np.where(t < v / d_obs, v * t - 0.5 * d_obs * t * t, v * v / (2 * d_obs))
+    return x0 + 0.5 * (near + far), 12.0 + far - near
+
+
 def test_rejected_exactly_when_touching_observed_vehicles():
-    """Feasible rollouts never overlap the truck's constant-speed prediction before Ω (nor
-    after it, unless the truck is a follower behind the ego in its lane); rollouts rejected
-    for collision do overlap it (exact rectangles, 0.01 s sampling)."""
+    """Feasible rollouts never overlap any position the truck's prediction allows before Ω
+    (anywhere from braking at d_obs to keeping its speed; nor after Ω, unless the truck is a
+    follower behind the ego in its lane); rollouts rejected for collision do overlap it (exact
+    rectangles, 0.01 s sampling)."""
     ctx = context("overtake")
+    d_obs = ctx.odd.d_obs
     rng = np.random.default_rng(13)
     n_coll = n_free = 0
     for _ in range(60):
@@ -106,14 +116,15 @@ def test_rejected_exactly_when_touching_observed_vehicles():
             s, l, v, vl = man.states(ego, t)
             x, y, h = ego_poses(ctx, s, l, v, vl)
             pred = truck.predict(0.0)
-            tx = pred.x[0] + pred.speed[0] * t
-            overlap = rects_overlap(corners(x, y, h, 4.5, 1.8), corners(tx, pred.y[0] + 0 * t, 0 * t, 12.0, 2.5)).any()
+            ego_box = corners(x, y, h, 4.5, 1.8)
+            tx, tlen = _truck_reach(pred.x[0], pred.speed[0], d_obs, t)
+            overlap = rects_overlap(ego_box, corners(tx, pred.y[0] + 0 * t, 0 * t, tlen, 2.5)).any()
             if ro.status[m] == RolloutStatus.FEASIBLE:
                 assert not overlap
                 n_free += 1
             elif overlap:
                 n_coll += 1
-    assert n_free > 40 and n_coll > 10
+    assert n_free > 40 and n_coll > 10, (n_free, n_coll)
 
 
 def test_merge_ahead_waits_until_clear_of_the_truck():

@@ -99,6 +99,27 @@ def test_leader_gap_is_both_braking_distance(v_ego, v_lead):
         assert inv_safe_state(EgoState(s_ego, 0.0, v_ego), truck, ctx) is expect
 
 
+@pytest.mark.parametrize("v_ego,age", [(20.0, 2.0), (12.0, 1.0), (15.0, 4.0)])
+def test_a_leader_seen_earlier_is_taken_where_braking_since_may_have_put_it(v_ego, age):
+    """A 12 m/s leader observed ``age`` seconds ago may have braked at d_obs (4) since: Ω takes
+    it at the nearest position and lowest speed that allows (then it stops soonest), not at
+    its constant-speed prediction; the boundary is exact to 5 cm."""
+    ctx = context("overtake")
+    d, v_lead, s_ego = ctx.odd.d_obs, 12.0, 300.0
+    k = ctx.graph.index("E0_0")
+    t_b = min(age, v_lead / d)
+    run_near = v_lead * t_b - 0.5 * d * t_b * t_b
+    v_near = v_lead - d * t_b
+    need = safe_follow_gap(v_ego, v_near, 8.0, d) + ctx.manoeuvres.lead_margin
+    for extra, expect in ((-0.05, False), (0.05, True)):
+        # the leader's centre now, were it to have braked since: bumper gap need + extra
+        s_now = s_ego + 2.25 + need + extra + 6.0
+        truck = Observed.on_lanes(ctx.graph, ["truck"], [k], [s_now - run_near], [v_lead], [12.0], [2.5], t=0.0)
+        ego = EgoState(s_ego, 0.0, v_ego, t=age)
+        assert inv_safe_state(ego, truck, ctx) is expect, (extra, expect)
+        assert inv_safe_state_reference(ego, truck, ctx) is expect, (extra, expect)
+
+
 @pytest.mark.parametrize("v_ego,v_lead", [(20.0, 12.0), (12.0, 12.0), (12.0, 0.0)])
 def test_the_leader_gap_of_a_leader_that_never_brakes(v_ego, v_lead):
     """d_obs = 0: the leader keeps its speed, and the gap is what the ego needs to slow to it."""
@@ -122,7 +143,9 @@ def test_kernel_omega_implies_exact_omega():
             if rng.random() < 0.5:
                 lead = ego.s + rng.uniform(5, 60)
                 if lead < ctx.graph.length[k]:
-                    obs = Observed.on_lanes(ctx.graph, ["x"], [k], [lead], [rng.uniform(0, ctx.v_cap)], [4.5], [1.8])
+                    # seen up to 2 s before the ego's state: its prediction is an interval
+                    obs = Observed.on_lanes(ctx.graph, ["x"], [k], [lead], [rng.uniform(0, ctx.v_cap)], [4.5], [1.8],
+                                            t=-float(rng.choice([0.0, rng.uniform(0, 2)])))
             fast = inv_safe_state(ego, obs, ctx)
             ref = inv_safe_state_reference(ego, obs, ctx)
             if fast:

@@ -32,8 +32,12 @@ def _cases(rng, ctx, n):
 
 
 def test_rollouts_cleared_by_the_shield_survive_pursuers_that_respect_it():
+    """On the overtaking built-ins' ODD (d_obs = 0.5, the paper's truck that holds its speed):
+    there the shield decides most, the ego merging back behind or beside the truck. Under the
+    default d_obs = 4 the truck's own braking interval keeps the ego further back and the
+    shield rarely decides (too rarely for a 10 % wrong shield to show)."""
     rng = np.random.default_rng(31)
-    ctx = context("overtake")
+    ctx = context("overtake", d_obs=0.5)
     bank = PathBank(ctx, ctx.paths_of(ctx.graph.index("E0_0")))
     egos, mans, fronts, speeds, floors, speeds_u, ends, decided = [], [], [], [], [], [], [], []
     for ego, truck, k, rear, v, front, u in _cases(rng, ctx, 600):
@@ -59,9 +63,17 @@ def test_rollouts_cleared_by_the_shield_survive_pursuers_that_respect_it():
                            np.full(n, L_MIN), np.full(n, 1.8), np.repeat(strategies[None], n, axis=0),
                            np.full(n, float(ctx.lane_vmax[ctx.graph.index("E0_0")])), DT_SIM, np.array(ends),
                            floor=(np.array(floors), np.array(speeds_u)), with_possible=True)
-    # the strategies that respect the shield are most of them, also where it decides
-    assert possible.mean() > 0.5 and possible[decided].mean() > 0.15, (possible.mean(), possible[decided].mean())
+    # a truck braking at most 0.5 m/s^2 rules out most braking pursuers ahead of it; enough
+    # strategies respect it, also where the shield decides
+    assert possible.mean() > 0.1 and possible[decided].sum() > 150, (possible.mean(), possible[decided].sum())
     assert not hit.any(), [(egos[i], mans[i]) for i in np.nonzero(hit.any(axis=1))[0][:3]]
+    # the extremal admissible pursuers: each strategy held at the floor where it would fall
+    # behind it (braking as hard as the truck behind allows); the shield's bound is exact there
+    hug = simulate_pursuit(ctx, egos, mans, bank, np.zeros(n, dtype=np.int64), np.array(fronts), np.array(speeds),
+                           np.full(n, L_MIN), np.full(n, 1.8), np.repeat(strategies[None], n, axis=0),
+                           np.full(n, float(ctx.lane_vmax[ctx.graph.index("E0_0")])), DT_SIM, np.array(ends),
+                           floor=(np.array(floors), np.array(speeds_u)), hug_floor=True)
+    assert not hug.any(), [(egos[i], mans[i]) for i in np.nonzero(hug.any(axis=1))[0][:3]]
 
 
 def test_the_overlap_cut_removes_only_rears_that_overlap_every_possible_truck_body():

@@ -61,6 +61,53 @@ def test_edge_clearance_kernel_agrees_with_its_reference_on_the_overtaking_road(
     assert agree == 2000 and 200 < blocked < 1800
 
 
+def test_edges_keep_clear_of_an_observed_leader_anywhere_its_braking_bound_allows():
+    """A truck 6 m ahead of the ego (bumper to bumper), both at 15 m/s: holding speed for an edge is clear of the
+    truck's constant-speed prediction, but not of the truck braking at d_obs = 4 m/s^2 (it
+    drops back 0.5 * 4 * t^2, 8 m by t = 2 s); with d_obs = 0 the edge is clear. The edge
+    boxes cover every braking profile up to d_obs (checked against brute force)."""
+    from occsim.game.ego import EgoLimits, EgoState
+    from occsim.game.observed import Observed
+    from occsim.hidden.hidden_set import HiddenSet, VisibleIntervals
+    from occsim.odd import ODD
+    from occsim.perception.occluders import Occluders
+    from occsim.planning.base import Observation
+    from occsim.planning.clearance import EdgeChecker
+    from occsim.planning.context import PlanningContext
+    from occsim.road.lane_graph import lanes_of_interest
+    from occsim.road.route import build_route
+    from occsim.road.sumo_net import load_network
+    from occsim.scenarios.catalogue import networks_dir
+
+    net = load_network(networks_dir() / "overtake" / "overtake.net.xml")
+    route = build_route(net, ["E0"])
+    graph = lanes_of_interest(net, route)
+    ego = EgoState(s=100.0, l=0.0, v_lon=15.0, v_lat=0.0, t=0.0)
+    lane = graph.index(route.lane_ids[0])
+    truck = Observed.on_lanes(graph, ["truck"], [lane], [100.0 + 2.25 + 6.0 + 6.0], [15.0], [12.0], [2.5])
+    hold = np.array([0.0, 0.0])
+    clear = {}
+    for d_obs in (0.0, 4.0):
+        odd = ODD(d_obs=d_obs)
+        ctx = PlanningContext.build(net, route, graph, odd=odd, limits=EgoLimits(), horizon_steps=4, step_s=0.5,
+                                    statics=Occluders.empty(), terrain=None, sensor_height=1.6, sensor_range=200.0)
+        view = Observation(t=0.0, ego=ego, speed_limit=20.0, obstacles=truck, adversaries=(),
+                           hidden=HiddenSet.initial(graph, VisibleIntervals.nothing(graph), 0.0, odd), detected=truck)
+        ec = EdgeChecker(ctx, view)
+        # the edge starting 1.5 s after the observation (its last 0.5 s reach t = 2 s)
+        start = EgoState(s=ego.s + 15.0 * 1.5, l=0.0, v_lon=15.0, v_lat=0.0, t=1.5)
+        clear[d_obs] = (ec.clear(start, hold, start), ec.clear_reference(start, hold, start))
+        # brute force: every profile braking at d_obs for a while, then holding its speed
+        x, y, length = truck.straight_reach(np.array([[1.7]]), d_obs)
+        for t_brake in np.linspace(0.0, 1.7, 18):
+            v1 = max(15.0 - d_obs * t_brake, 0.0)
+            tb = min(t_brake, 15.0 / d_obs) if d_obs else t_brake
+            run = 15.0 * tb - 0.5 * d_obs * tb * tb + v1 * (1.7 - t_brake)
+            front, rear = truck.x[0] + run + 6.0, truck.x[0] + run - 6.0
+            assert x[0, 0] - length[0, 0] / 2 - 1e-9 <= rear and front <= x[0, 0] + length[0, 0] / 2 + 1e-9
+    assert clear[0.0] == (True, True) and clear[4.0] == (False, False), clear
+
+
 def _junction_context():
     """A planning context on the junction route: three lanes (approach, junction-internal,
     main road)."""

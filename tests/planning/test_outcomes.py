@@ -126,9 +126,19 @@ def test_overtaking_a_car_hidden_ahead_of_the_truck_brakes_and_the_truck_with_it
 
 
 def test_overtaking_early_oncoming_hybrid_edges_out_and_aborts():
-    s = outcome("overtake_abort", "hybrid")
-    assert s["max_lateral_m"] > 0.5 and s["overtake_completed"] is False and math.isnan(s["overtake_time_s"])
+    """It edges out, sees the oncoming car and aborts: back in its lane, behind the truck, when
+    the car passes. It may overtake later, once the road ahead is clear (with the truck's
+    braking bounded by d_obs it keeps a gap that leaves it room to), never before the car
+    has passed."""
+    ep = episode("overtake_abort", "hybrid")
+    s, tr = ep.summary, ep.trace
+    assert s["max_lateral_m"] > 0.5
     assert s["pursuer_detected_time_s"] < 10.0  # seen while edging out (NaN if never)
+    edged = tr[tr["l"] > 0.5]["t"]
+    assert len(edged) and edged.min() < s["pursuer_detected_time_s"] + 1.0
+    passing = tr.loc[tr["gap_to_pursuer_m"].idxmin()]
+    assert abs(passing["l"]) < 0.3, passing  # aborted: in its own lane as the car passes
+    assert not s["overtake_completed"] or s["overtake_time_s"] > passing["t"] + 5.0
 
 
 def test_naive_planner_is_caught_colliding():

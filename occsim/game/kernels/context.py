@@ -24,6 +24,7 @@ CONTEXT_FIELDS = (
 WORK_FIELDS = (
     "S", "L", "VLON", "VLAT", "mi", "mf", "RF", "RI", "TG", "TGO", "TGH",
     "OS", "OL", "OK", "OX", "OY", "OH", "OC", "OSN",
+    "OSB", "OKB", "OXB", "OYB", "OHB", "OCB", "OSNB",
     "OCC_LO", "OCC_HI", "OCC_PRES", "OCC_CERT", "WIN", "need", "STK", "EP", "last_good")
 KernelArrays = namedtuple("KernelArrays", CONTEXT_FIELDS)
 WorkArrays = namedtuple("WorkArrays", WORK_FIELDS)

@@ -70,6 +70,8 @@ def delay_needed(C, o, W, a_eff, vf, lt, T, band_half, tan_psi):
     OS = W.OS
     OL = W.OL
     OK = W.OK
+    OSB = W.OSB
+    OKB = W.OKB
     olen = o.length
     owid = o.width
     s0 = W.RF[RF_S]
@@ -91,9 +93,18 @@ def delay_needed(C, o, W, a_eff, vf, lt, T, band_half, tan_psi):
         for q in range(nq):
             if not OK[n, q] or abs(OL[n, q] - lt) > band_half:
                 continue
-            # the exact check sweeps each box over a step: the one behind gains a step's travel
-            vb = ve if se < OS[n, q] else (abs(OS[n + 1, q] - OS[n, q]) / dt if n < H and OK[n + 1, q] else 0.0)
-            if abs(se - OS[n, q]) >= h_lon + 0.5 * olen[q] + fp[P_LON_MARGIN] + vb * dt + 0.1:
+            # the vehicle may be anywhere from its nearest (braking at d_obs) to its furthest
+            # (constant speed) position; the exact check sweeps each box over a step: the one
+            # behind gains a step's travel
+            s_near = OSB[n, q] if OKB[n, q] else OS[n, q]
+            if se < s_near:
+                gap, vb = s_near - se, ve
+            elif se > OS[n, q]:
+                gap = se - OS[n, q]
+                vb = abs(OS[n + 1, q] - OS[n, q]) / dt if n < H and OK[n + 1, q] else 0.0
+            else:
+                gap, vb = 0.0, 0.0
+            if gap >= h_lon + 0.5 * olen[q] + fp[P_LON_MARGIN] + vb * dt + 0.1:
                 continue
             if sign < 0:
                 req = OL[n, q] + 0.5 * owid[q] + fp[P_LAT_MARGIN] + h_lat

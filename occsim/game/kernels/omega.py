@@ -8,6 +8,7 @@ from numba import njit
 
 from occsim.game.kernels.context import (G_DL, G_DS, G_L0, G_NL, G_NS, G_S0, P_A_MIN, P_D_LEAD, P_HL,
                                          P_LEAD_MARGIN, P_VLAT_EPS, cell, route_coords)
+from occsim.game.kernels.reach import dmin_
 
 
 @njit(cache=True)
@@ -32,10 +33,14 @@ def safe_follow_gap(ve, vl, de, dl):
 
 
 @njit(cache=True, inline="always")
-def omega_core(C, o, s, l, v, vl, OS, OK, n):
-    """Ω at (s, l, v, vl) given the observed vehicles' route arc lengths OS[n] (valid where
-    OK[n]): in a valid cell, stopping path inside the valid run, safe gap to every leader of
-    the slot. Returns the own-lane slot, or -1 when not in Ω."""
+def omega_core(C, o, s, l, v, vl, OS, OK, OSB, OKB, n, tau):
+    """Ω at (s, l, v, vl), ``tau`` after the observation of the observed vehicles, given the
+    route arc lengths of both ends of their prediction at row n: OS (constant speed, the
+    furthest they can be) and OSB (braking at d_obs since, the nearest), valid where OK / OKB:
+    in a valid cell, stopping path inside the valid run, safe gap to every leader of the slot.
+    A vehicle is a follower only if even its furthest position is behind the ego; a leader is
+    taken at its nearest position and lowest speed, from which it stops soonest (the safe gap
+    grows as either falls). Returns the own-lane slot, or -1 when not in Ω."""
     fp = C.fp
     g = C.grid
     i = cell(s, g[G_S0], g[G_DS], int(g[G_NS]))
@@ -45,15 +50,22 @@ def omega_core(C, o, s, l, v, vl, OS, OK, n):
         if s + v * v / (-2.0 * fp[P_A_MIN]) <= C.om_run[i, j]:
             slot = C.om_slot[i, j]
             hl = fp[P_HL]
+            d_lead = fp[P_D_LEAD]
             for q in range(o.lane.shape[0]):
                 k = o.lane[q]
-                if k < 0 or C.lane_slot[k] != slot or not OK[n, q]:
+                if k < 0 or C.lane_slot[k] != slot or not (OK[n, q] or OKB[n, q]):
                     continue
-                so = OS[n, q]
-                if so + 0.5 * o.length[q] <= s - hl:
-                    continue  # behind: a follower
-                gap = so - 0.5 * o.length[q] - (s + hl)
-                if gap < safe_follow_gap(v, o.v[q], -fp[P_A_MIN], fp[P_D_LEAD]) + fp[P_LEAD_MARGIN]:
+                half = 0.5 * o.length[q]
+                if OK[n, q] and OS[n, q] + half <= s - hl:
+                    continue  # behind even at constant speed: a follower
+                if not OKB[n, q]:
+                    # its nearest position is not along the route (it may still be entering
+                    # the slot's lane behind the ego's front): no gap can be proven
+                    slot = -1
+                    break
+                gap = OSB[n, q] - half - (s + hl)
+                v_low = max(o.v[q] - d_lead * tau, 0.0)
+                if gap < safe_follow_gap(v, v_low, -fp[P_A_MIN], d_lead) + fp[P_LEAD_MARGIN]:
                     slot = -1
                     break
     return slot
@@ -66,10 +78,16 @@ def omega_ok(C, o, s, l, v, vl, t):
     nq = o.lane.shape[0]
     os_t = np.zeros((1, nq))
     ok_t = np.zeros((1, nq), dtype=np.bool_)
+    osb_t = np.zeros((1, nq))
+    okb_t = np.zeros((1, nq), dtype=np.bool_)
+    tau = t + o.dt
     for q in range(nq):
         if o.lane[q] >= 0:
-            s_, _, ok = route_coords(C, o.lane[q], o.s[q] + o.v[q] * (t + o.dt))
+            s_, _, ok = route_coords(C, o.lane[q], o.s[q] + o.v[q] * tau)
             os_t[0, q] = s_
             ok_t[0, q] = ok
-    slot = omega_core(C, o, s, l, v, vl, os_t, ok_t, 0)
+            s_, _, ok = route_coords(C, o.lane[q], o.s[q] + dmin_(o.v[q], tau, C.fp[P_D_LEAD]))
+            osb_t[0, q] = s_
+            okb_t[0, q] = ok
+    slot = omega_core(C, o, s, l, v, vl, os_t, ok_t, osb_t, okb_t, 0, tau)
     return slot >= 0, slot

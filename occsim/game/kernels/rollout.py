@@ -12,11 +12,13 @@ from numba import njit
 
 from occsim.game.kernels.collision import hits_observed
 from occsim.game.kernels.context import (G_DL, G_DS, G_L0, G_NL, G_NS, G_S0, P_A_LAT, P_A_MAX, P_A_MIN, P_A_TOT,
+                                         P_D_OBS,
                                          P_DT, P_HL, P_HORIZON, P_HW, P_ROAD_TOL, P_TAN_PSI, P_V_CAP, P_VLAT_EPS,
                                          cell, route_coords)
 from occsim.game.kernels.kinematics import lat_hermite, lon_const, lon_floor, psi_of
 from occsim.game.kernels.lateral import time_lateral_move, v_lat_start
 from occsim.game.kernels.omega import omega_core
+from occsim.game.kernels.reach import dmin_
 from occsim.game.kernels.records import (MAX_TARGETS, MF_A_EFF, MF_DELAY, MF_L_TARGET, MF_T_LAT, MF_V_FLOOR,
                                          MI_ACCEL, MI_LATERAL, MI_N_STEPS, MI_OMEGA_STEP, MI_SLOT, MI_STATUS,
                                          RF_L, RF_S, RF_VLAT, RF_VLON, RI_CELL, RI_POSES, ST_COLLISION,
@@ -59,8 +61,18 @@ def rollout_prepare(C, o, s0, l0, vlon0, vlat0, W):
         W.OH = np.zeros((N, nq))
         W.OC = np.zeros((N, nq))
         W.OSN = np.zeros((N, nq))
-    # observed vehicles: route coordinates at every step, once per call (poses on demand)
+        W.OSB = np.zeros((N, nq))
+        W.OKB = np.zeros((N, nq), dtype=np.bool_)
+        W.OXB = np.zeros((N, nq))
+        W.OYB = np.zeros((N, nq))
+        W.OHB = np.zeros((N, nq))
+        W.OCB = np.zeros((N, nq))
+        W.OSNB = np.zeros((N, nq))
+    # observed vehicles: route coordinates at every step of both ends of their prediction
+    # (O*: constant speed, the furthest; O*B: braking at d_obs, the nearest), once per call
+    # (poses on demand)
     dt = C.fp[P_DT]
+    d_obs = C.fp[P_D_OBS]
     for n in range(N):
         tau = n * dt + o.dt
         for q in range(nq):
@@ -70,10 +82,15 @@ def rollout_prepare(C, o, s0, l0, vlon0, vlat0, W):
                 W.OS[n, q] = sq
                 W.OL[n, q] = lq
                 W.OK[n, q] = okq
+                sq, _, okq = route_coords(C, k, o.s[q] + dmin_(o.v[q], tau, d_obs))
+                W.OSB[n, q] = sq
+                W.OKB[n, q] = okq
             else:
                 W.OS[n, q] = 0.0
                 W.OL[n, q] = 0.0
                 W.OK[n, q] = False
+                W.OSB[n, q] = 0.0
+                W.OKB[n, q] = False
     g = C.grid
     ic = cell(s0, g[G_S0], g[G_DS], int(g[G_NS]))
     nt = lateral_targets(C, W, ic, l0)
@@ -237,7 +254,7 @@ def roll_to_omega(C, o, W, r):
         # junction area (else driving on through the junction is the escape it stands for);
         # once at rest, any cell of Ω will do (the creep stop line inside a junction)
         if abs(vl) <= eps and (v <= 0.0 or C.om_enter[i, j] == 1):
-            sl = omega_core(C, o, s, l, v, vl, W.OS, W.OK, n)
+            sl = omega_core(C, o, s, l, v, vl, W.OS, W.OK, W.OSB, W.OKB, n, n * dt + o.dt)
             if sl >= 0:
                 return n, sl
     W.mi[r, MI_STATUS] = ST_NO_OMEGA

@@ -14,6 +14,7 @@ from occsim.game.danger import DangerParams
 from occsim.game.ego import EgoLimits
 from occsim.game.kernels import context as KC
 from occsim.game.kernels import records as R
+from occsim.game.kernels.reach import dmin_
 from occsim.game.manoeuvres import LONGITUDINALS, ManoeuvreParams
 from occsim.game.observed import Observed
 from occsim.game.occupancy import OccupancyTables, build_occupancy_tables
@@ -198,10 +199,7 @@ class GameContext:
                 out.append((0.0, 0.0, False))
                 continue
             v = float(observed.speed[q])
-            if braking is None or braking <= 0.0:
-                run = v * tau
-            else:
-                run = v * tau - 0.5 * braking * tau * tau if tau < v / braking else v * v / (2 * braking)
+            run = v * tau if braking is None else float(dmin_(v, tau, float(braking)))
             s, l, ok = KC.route_coords(self.kernel, k, observed.lane_s[q] + run)
             out.append((float(s), float(l), bool(ok)))
         return out

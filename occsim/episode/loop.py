@@ -238,7 +238,7 @@ class _Episode:
             plan=decision.plan.ravel().tolist() if replanned else [],
             verify_failed=bool(decision.info.get("verify_failed", False)) if decision else False,
             plan_t0=float(decision.info.get("plan_t0", math.nan)) if decision else math.nan,
-            surprised=self.surprised if decision else True))
+            surprised=self.surprised if decision else True, n_observed=int(np.count_nonzero(self.frame.detected))))
 
     def _advance(self) -> None:
         """Spawn the pursuers due, step SUMO with the ego's next state, sense, and bring the
@@ -291,6 +291,8 @@ class _Episode:
         summary["pursuers_spawned"] = len(self.admissible)
         summary["pursuer_admissible"] = all(self.admissible.values()) if self.admissible else None
         summary["obs_decel_violations"] = int(self.h.obs_decel_violations)
+        summary["initial_vehicles"] = int(self.h.initial_vehicles)
+        summary["observed_max"] = int(trace["n_observed"].max()) if len(trace) else 0
         return summary
 
 

@@ -44,6 +44,8 @@ class TraceRow:
             detection, a detected vehicle lost, or an obstacle off its constant-speed
             prediction (``episode/consistency.py``); asked since the first tick when
             ``plan_t0`` is NaN.
+        n_observed: vehicles the ego detects at ``t`` (every kind: background, scripted,
+            parked, pursuers).
     """
 
     t: float
@@ -71,6 +73,7 @@ class TraceRow:
     verify_failed: bool
     plan_t0: float
     surprised: bool
+    n_observed: int
 
 
 #: the columns of ``trace.parquet``, in order

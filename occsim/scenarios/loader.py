@@ -31,14 +31,14 @@ _PURSUER = {"route": _ROUTE, "lane": _STR, "pos_m": _NUM, "speed_mps": _NUM, "sp
             "behaviour": _STR, "trigger_s": _NUM, "length_m": _NUM, "width_m": _NUM,
             "pos_frac": _NUM, "speed_frac": _NUM}
 _TRAFFIC = {"flow": _LIST, "density_scale": _NUM}
-_FLOW = {"route": _ROUTE, "rate_vph": _NUM, "speed_mps": _NUM}
+_FLOW = {"route": _ROUTE, "rate_vph": _NUM, "speed_mps": _NUM, "density_vpkm": _NUM}
 _REQUIRED_TOP = ("network", "ego")
 _REQUIRED_EGO = ("route", "start_s", "start_speed_mps", "goal_s")
 # Quantities that must be strictly positive / non-negative / fractions.
 _POSITIVE = {"duration_s", "horizon_steps", "length_m", "width_m", "range_m", "height_m",
              "sample_spacing_m", "a_max", "d_max", "l_min", "h_min", "step_s"}
 _NON_NEGATIVE = {"start_s", "start_speed_mps", "goal_s", "pos_m", "speed_mps", "spawn_time_s",
-                 "trigger_s", "rate_vph", "v_tol", "density_scale", "d_obs"}
+                 "trigger_s", "rate_vph", "v_tol", "density_scale", "d_obs", "density_vpkm"}
 _FRACTION = {"pos_frac", "speed_frac"}
 
 
@@ -212,7 +212,8 @@ def build_scenario(raw: dict, source: Path, default_name: str) -> Scenario:
                                       "behaviour": Behaviour(p.get("behaviour", "constant"))})
                        for p in raw.get("pursuer", [])),
         flows=tuple(FlowSpec(route=tuple(f["route"]), rate_vph=float(f["rate_vph"]) * density,
-                             speed_mps=float(f.get("speed_mps", 10.0)))
+                             speed_mps=float(f.get("speed_mps", 10.0)),
+                             density_vpkm=float(f["density_vpkm"]) * density if "density_vpkm" in f else None)
                     for f in raw.get("traffic", {}).get("flow", [])),
         source=source,
     )

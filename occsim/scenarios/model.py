@@ -138,11 +138,14 @@ class FlowSpec:
         route: edge ids.
         rate_vph: mean arrival rate (Poisson departures) [veh/h].
         speed_mps: departure speed [m/s] (vehicles then follow SUMO's car following).
+        density_vpkm: vehicles already on the route at t = 0, per km and lane [veh/km]; None
+            (the default) for the flow's steady state, rate / speed; 0 for none.
     """
 
     route: tuple[str, ...]
     rate_vph: float
     speed_mps: float = 10.0
+    density_vpkm: float | None = None
 
 
 @dataclass(frozen=True)

@@ -1,13 +1,117 @@
-"""Seeded background traffic: a temporary SUMO route file with vehicle types and Poisson flows."""
+"""Seeded background traffic: a temporary SUMO route file with vehicle types and Poisson flows,
+and the vehicles already on the road when the episode starts."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
+import numpy as np
+
+from occsim.road.lanes import RoadNetwork
 from occsim.scenarios.model import FlowSpec
 
 BACKGROUND_TYPE = "occsim_bg"
+#: the background type's footprint [m] (as in the flow file's vType)
+BACKGROUND_LENGTH_M = 4.5
+BACKGROUND_WIDTH_M = 1.8
+#: time headway and standstill gap kept between vehicles placed at t = 0 [s, m]
+HEADWAY_S = 1.0
+STANDSTILL_GAP_M = 2.0
+#: the braking a placed follower is given credit for when closing on a slower leader [m/s^2]
+PLACEMENT_DECEL = 4.0
+
+
+@dataclass(frozen=True)
+class InitialVehicle:
+    """A background vehicle on the road at t = 0.
+
+    Attributes:
+        id: SUMO vehicle id.
+        edges: its route, from the edge it starts on.
+        lane_index: lane index on its first edge.
+        pos_m: front bumper's arc length along that lane (horizontal) [m].
+        speed_mps: departure speed [m/s].
+    """
+
+    id: str
+    edges: tuple[str, ...]
+    lane_index: int
+    pos_m: float
+    speed_mps: float
+
+
+@dataclass(frozen=True)
+class Occupant:
+    """A vehicle already placed at t = 0 that background vehicles keep their distance to.
+
+    Attributes:
+        lane: SUMO lane id.
+        rear_m, front_m: its extent along the lane [m].
+        speed_mps: its speed [m/s].
+    """
+
+    lane: str
+    rear_m: float
+    front_m: float
+    speed_mps: float
+
+
+def safe_headway(v_follower: float, v_leader: float) -> float:
+    """Bumper gap [m] a vehicle at ``v_follower`` keeps behind one at ``v_leader`` when both are
+    placed: a time headway, what it needs to slow to the leader's speed, and a standstill gap."""
+    closing = max(v_follower ** 2 - v_leader ** 2, 0.0) / (2 * PLACEMENT_DECEL)
+    return v_follower * HEADWAY_S + closing + STANDSTILL_GAP_M
+
+
+def flow_density(flow: FlowSpec) -> float:
+    """Vehicles per km and lane on the road at t = 0: the flow's own ``density_vpkm``, or by
+    default its steady state (rate / speed), so that the traffic is there from the first tick."""
+    if flow.density_vpkm is not None:
+        return flow.density_vpkm
+    return flow.rate_vph / max(flow.speed_mps * 3.6, 1e-9)
+
+
+def initial_vehicles(flows: tuple[FlowSpec, ...], net: RoadNetwork, rng: np.random.Generator,
+                     occupants: tuple[Occupant, ...] = ()) -> list[InitialVehicle]:
+    """Background vehicles spread over each flow's route at t = 0: on every lane of every edge
+    of the route, a Poisson number (``flow_density`` times the lane's length) at uniform
+    positions, each departing at the flow's speed along the rest of the route. A vehicle is
+    dropped when it would stand closer than ``safe_headway`` to one placed before it or to an
+    occupant (the ego, scripted and parked vehicles) in the same lane, either way round."""
+    placed: dict[str, list[Occupant]] = {}
+    for o in occupants:
+        placed.setdefault(o.lane, []).append(o)
+    out: list[InitialVehicle] = []
+    for i, f in enumerate(flows):
+        density = flow_density(f)
+        if density <= 0:
+            continue
+        v = f.speed_mps
+        for j, edge in enumerate(f.route):
+            for lane_id in net.edge_lanes.get(edge, ()):
+                length = net.lane(lane_id).length
+                n = int(rng.poisson(density * length / 1000.0))
+                # off the edge's start by a headway: a vehicle at the end of the edge before
+                # keeps its gap to the first one here
+                lo = BACKGROUND_LENGTH_M if j == 0 else min(BACKGROUND_LENGTH_M + safe_headway(v, v), length)
+                for pos in np.sort(rng.uniform(lo, length, n)):
+                    rear = float(pos) - BACKGROUND_LENGTH_M
+                    if any(_too_close(rear, float(pos), v, o) for o in placed.get(lane_id, ())):
+                        continue
+                    vid = f"bg{i}_init{len(out)}"
+                    out.append(InitialVehicle(vid, tuple(f.route[j:]), net.lane(lane_id).index, float(pos), v))
+                    placed.setdefault(lane_id, []).append(Occupant(lane_id, rear, float(pos), v))
+    return out
+
+
+def _too_close(rear: float, front: float, v: float, o: Occupant) -> bool:
+    if front <= o.rear_m:
+        return o.rear_m - front < safe_headway(v, o.speed_mps)
+    if rear >= o.front_m:
+        return rear - o.front_m < safe_headway(o.speed_mps, v)
+    return True
 
 
 def write_flow_file(flows: tuple[FlowSpec, ...], path: Path, end_s: float, decel: float = 4.0,

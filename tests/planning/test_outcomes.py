@@ -201,3 +201,43 @@ def test_static_occluders_hybrid_plans_hold_until_a_detection(scenario):
     assert not res.trace["verify_failed"].to_numpy(dtype=bool)[before].any()
     assert (res.trace["mode"].to_numpy()[before] == "open_loop").all()
     assert res.summary["closed_loop_unforeseen_ticks"] == 0
+
+
+# ------------------------------------------------------------ traffic (issue 20)
+
+def test_the_hybrid_follows_a_background_leader_at_omega_s_safe_gap():
+    """Background traffic in the ego's own lane from the first tick (the overtaking road, no
+    truck and no pursuer, the default d_obs = 4): a leader ahead is observed, predicted as an
+    interval and followed; at every tick behind it in its lane the bumper gap is at least what
+    the ego braking at d_max needs behind the leader braking at d_obs (Ω's safe gap)."""
+    from occsim.game.kernels.omega import safe_follow_gap
+    from occsim.road.route import build_route
+    from occsim.scenarios.network_check import cached_network
+
+    flow = 'traffic.flow=[{route = ["E0"], rate_vph = 0.0, speed_mps = 10.0, density_vpkm = 12.0}]'
+    sc = load_scenario("overtake_complete", ["vehicle=[]", "pursuer=[]", flow, "odd.d_obs=4.0",
+                                             "duration_s=20", "ego.start_speed_mps=14"])
+    res = run_episode(sc, PlannerKind("hybrid"), seed=3, record_scene=True)
+    path = build_route(cached_network(sc.net_file), sc.ego.route).path
+    scene, trace = res.scene, res.trace.set_index("t")
+    s_o, l_o = path.project(np.c_[scene["x"].to_numpy(), scene["y"].to_numpy()])
+    scene = scene.assign(s=s_o, l=l_o)
+    followed, closest = 0, np.inf
+    for t, rows in scene[scene["kind"] == "background"].groupby("t"):
+        ego = trace.loc[t]
+        if abs(ego["l"]) > 0.3:
+            continue
+        ahead = rows[(rows["s"] > ego["s"]) & (rows["l"].abs() < 1.0)]
+        if not len(ahead):
+            continue
+        lead = ahead.loc[ahead["s"].idxmin()]
+        gap = lead["s"] - lead["length"] / 2 - (ego["s"] + 2.25)
+        need = safe_follow_gap(ego["v_lon"], lead["speed"], 8.0, 4.0)
+        closest = min(closest, gap - need)
+        followed += gap < 40.0
+        assert gap >= need - 0.3, (t, gap, need, ego["v_lon"], lead["speed"])
+    assert not res.summary["collided"] and res.summary["initial_vehicles"] > 0
+    assert followed >= 30, followed  # 3 s or more close behind a leader
+    # the plans keep clear of the leader braking at d_obs over their whole horizon, so the
+    # hybrid follows well back from Ω's bound (measured: about 23 m beyond it at 10 m/s)
+    assert closest < 30.0, closest

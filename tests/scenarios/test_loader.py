@@ -23,7 +23,7 @@ def test_extends_inherits_and_replaces_lists():
     assert len(early.pursuers) == 1 and early.pursuers[0].pos_m != base.pursuers[0].pos_m
     assert early.name == "junction_yield" and early.variant == "pursuer appears early"
     traffic = load_scenario("junction_yield_traffic")
-    assert traffic.pursuers == early.pursuers and len(traffic.flows) == 2
+    assert traffic.pursuers == early.pursuers and len(traffic.flows) == 3
 
 
 def test_overrides_address_list_items_and_nested_tables():

@@ -12,6 +12,7 @@ from occsim.odd import ODD
 from occsim.scenarios.model import (Behaviour, EgoSpec, FlowSpec, ParkedSpec, PlannerSpec,
                                     PursuerSpec, Scenario, SensorSpec, VehicleSpec)
 from occsim.scenarios import catalogue
+from occsim.scenarios.additional_files import NamedFile, check_additional_files
 from occsim.scenarios.validation import (apply_override, array, check_keys, choice, integer, number,
                                          parse_assignment, read_toml, require, string, strings, table)
 
@@ -150,17 +151,19 @@ def locate_scenario(spec: str, base: Path) -> str:
     return str(path)
 
 
-def _network_files(network: str, base: Path) -> tuple[Path, tuple[Path, ...]]:
-    """(.net.xml, additional files) for a built-in network name, a .net.xml or a .sumocfg."""
+def _network_files(network: str, base: Path) -> tuple[Path, tuple[NamedFile, ...]]:
+    """(.net.xml, additional files it loads) for a built-in network name, a .net.xml or a .sumocfg."""
     if network in catalogue.builtin_networks():
-        return catalogue.builtin_network(network)
+        net_file, extra = catalogue.builtin_network(network)
+        return net_file, tuple(NamedFile(p, f"the built-in network {network!r}") for p in extra)
     path = Path(network)
     if not path.is_absolute():
         path = (base / path).resolve()
     if not path.exists():
         raise OccsimInputError(f"network file not found: {network}")
     if path.suffix == ".sumocfg":
-        return catalogue.read_sumocfg(path)
+        net_file, extra = catalogue.read_sumocfg(path)
+        return net_file, tuple(NamedFile(p, path.name) for p in extra)
     if not path.name.endswith(".net.xml"):
         raise OccsimInputError(f"network must be a built-in name, a .net.xml or a .sumocfg: {network}")
     return path, ()
@@ -184,7 +187,10 @@ def build_scenario(raw: dict, source: Path, default_name: str) -> Scenario:
     validate_raw(raw)
     base = source.parent
     net_file, cfg_additional = _network_files(raw["network"], base)
-    additional = cfg_additional + _files(raw.get("additional", []), base, "additional")
+    own = _files(raw.get("additional", []), base, "additional")
+    # SUMO stops at start-up on a file loaded twice or an id defined twice: say so before
+    check_additional_files(cfg_additional + tuple(NamedFile(p, f"additional.{i}") for i, p in enumerate(own)))
+    additional = tuple(f.path for f in cfg_additional) + own
     e = raw["ego"]
     ego = EgoSpec(route=tuple(e["route"]), start_s=float(e["start_s"]),
                   start_speed_mps=float(e["start_speed_mps"]), goal_s=float(e["goal_s"]),

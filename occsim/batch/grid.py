@@ -49,6 +49,7 @@ from occsim.scenarios.model import Scenario
 _TOP_KEYS = {"name", "description", "planners", "seeds", "traces", "scenarios", "scenario", "set", "sweep",
              "animate"}
 _ENTRY_KEYS = {"name", "planners", "seeds", "set", "sweep"}
+_LISTED = "_listed_as"  # where an entry sits in the file (for messages); not a file key
 
 
 class TracePolicy(str, Enum):
@@ -155,15 +156,20 @@ def scenario_digest(scenario: Scenario) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+# SUMO's --seed is a C int: a larger seed would fail every run at SUMO's start-up
+SEED_MAX = 2 ** 31 - 1
+
+
 def _seeds(value: Any, where: str) -> tuple[int, ...]:
     if isinstance(value, int) and not isinstance(value, bool):
-        if value < 1:
+        if not 1 <= value <= SEED_MAX + 1:
             raise OccsimInputError(f"{where}: seeds must be a count >= 1 or a list of seeds, got {value}")
         return tuple(range(value))
-    if isinstance(value, list) and value and all(isinstance(s, int) and not isinstance(s, bool) and s >= 0
+    if isinstance(value, list) and value and all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s <= SEED_MAX
                                                  for s in value):
         return tuple(dict.fromkeys(value))
-    raise OccsimInputError(f"{where}: seeds must be a count >= 1 or a non-empty list of seeds >= 0, got {value!r}")
+    raise OccsimInputError(f"{where}: seeds must be a count >= 1 or a non-empty list of seeds from 0 to "
+                           f"{SEED_MAX}, got {value!r}")
 
 
 def _table(value: Any, where: str) -> dict[str, Any]:
@@ -185,7 +191,7 @@ def _entries(raw: dict, where: str) -> list[dict]:
     names = raw.get("scenarios", [])
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
         raise OccsimInputError(f"{where}: scenarios must be a list of scenario names or paths")
-    entries += [{"name": n} for n in names]
+    entries += [{"name": n, _LISTED: f"scenarios.{i}"} for i, n in enumerate(names)]
     tables = raw.get("scenario", [])
     if not isinstance(tables, list):
         raise OccsimInputError(f"{where}: [[scenario]] must be an array of tables")
@@ -193,7 +199,7 @@ def _entries(raw: dict, where: str) -> list[dict]:
         check_keys(entry, _ENTRY_KEYS, Where(where, f"scenario.{i}"))
         if not isinstance(entry.get("name"), str):
             raise OccsimInputError(f"{where}: scenario.{i} needs a name (built-in name or path)")
-        entries.append(entry)
+        entries.append({**entry, _LISTED: f"scenario.{i}"})
     if not entries:
         raise OccsimInputError(f"{where}: no scenarios (give scenarios = [...] or [[scenario]] tables)")
     return entries
@@ -214,6 +220,7 @@ def parse_experiment(raw: dict, source: Path) -> Experiment:
     sweep = _sweep(raw.get("sweep", {}), f"{where}: [sweep]")
     runs: dict[str, RunSpec] = {}
     sweep_keys: set[str] = set()
+    listed: dict[str, tuple[str, str]] = {}  # what a worker loads -> (where listed, name as written)
     for i, entry in enumerate(_entries(raw, where)):
         spec = entry["name"]
         ctx = f"{where}: scenario {spec!r}"
@@ -226,6 +233,14 @@ def parse_experiment(raw: dict, source: Path) -> Experiment:
             path = locate_scenario(spec, source.parent)
         except OccsimInputError as exc:
             raise OccsimInputError(f"{where}: {exc}") from None
+        # the report groups runs by scenario: one named twice would merge two entries' runs
+        # (or run the same ones twice under two names, for two spellings of one file)
+        earlier = listed.get(path)
+        if earlier is not None:
+            same = "is listed twice" if earlier[1] == spec else f"names the same scenario as {earlier[1]!r}"
+            raise OccsimInputError(f"{where}: scenario {spec!r} ({entry[_LISTED]}) {same} ({earlier[0]}); "
+                                   "list each scenario once (variants: a [sweep], or a scenario file that extends it)")
+        listed[path] = (entry[_LISTED], spec)
         keys = sorted(e_sweep)
         for point in itertools.product(*(e_sweep[k] for k in keys)):
             values = {**fixed, **dict(zip(keys, point))}

@@ -85,12 +85,38 @@ def test_flatten_turns_nested_tables_into_dotted_keys():
     ('[[scenario]]\nname = "summit"\ncolour = "red"\n', "unknown key 'scenario.0.colour'"),
     ('scenarios = ["summit"]\nanimate = ["junction_pass"]\n', "animate must list scenarios of the grid"),
     ('scenarios = ["summit"\n', "malformed TOML"),
+    ('scenarios = ["summit", "junction_pass", "summit"]\n',
+     "scenario 'summit' (scenarios.2) is listed twice (scenarios.0); list each scenario once"),
+    ('scenarios = ["summit"]\n[[scenario]]\nname = "summit"\nseeds = [4]\n',
+     "scenario 'summit' (scenario.0) is listed twice (scenarios.0)"),
+    ('scenarios = ["summit"]\n[set]\nduration_s = nan\n',
+     "scenario 'summit' with duration_s=NaN: duration_s must be a finite number > 0, got nan"),
+    ('scenarios = ["summit"]\n[sweep]\n"odd.a_max" = [4.0, inf]\n',
+     "with odd.a_max=Infinity: odd.a_max must be a finite number > 0, got inf"),
+    ('[[scenario]]\nname = "summit"\nset = { "sensor.range_m" = -inf }\n',
+     "sensor.range_m must be a finite number > 0, got -inf"),
+    ('scenarios = ["summit"]\nseeds = [0, 2147483648]\n', "list of seeds from 0 to 2147483647"),
 ])
 def test_bad_experiments_fail_with_one_line_naming_the_problem(experiment_file, body, needle):
     with pytest.raises(OccsimInputError) as info:
         load_experiment(experiment_file(body))
     message = str(info.value)
     assert needle in message and "\n" not in message
+
+
+def test_two_spellings_of_one_scenario_file_are_one_scenario_named_twice(experiment_file, tmp_path):
+    (tmp_path / "own.toml").write_text('extends = "summit"\n')
+    (tmp_path / "sub").mkdir()
+    path = experiment_file('scenarios = ["own.toml", "sub/../own.toml"]\n')
+    with pytest.raises(OccsimInputError) as info:
+        load_experiment(path)
+    assert str(info.value) == (f"{path}: scenario 'sub/../own.toml' (scenarios.1) names the same scenario as "
+                               "'own.toml' (scenarios.0); list each scenario once (variants: a [sweep], or a "
+                               "scenario file that extends it)")
+    # a scenario file that extends another is a scenario of its own
+    (tmp_path / "own2.toml").write_text('extends = "own.toml"\nduration_s = 3.0\n')
+    runs = load_experiment(experiment_file('planners = ["naive"]\nscenarios = ["own.toml", "own2.toml"]\n')).runs
+    assert [r.scenario for r in runs] == ["own.toml", "own2.toml"]
 
 
 def test_cli_rejects_a_bad_key_before_any_run(experiment_file, tmp_path):

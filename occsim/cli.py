@@ -4,29 +4,46 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import math
+import shutil
 import sys
 from pathlib import Path
 
 from occsim.errors import OccsimInputError
 
+# SUMO's --seed is a C int; it refuses anything outside this range at start-up
+SEED_MIN, SEED_MAX = -(2 ** 31), 2 ** 31 - 1
+
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from occsim.episode.loop import run_episode
-    from occsim.batch.outputs import write_summary, write_trace
+    from occsim.batch.outputs import write_run_outputs
     from occsim.planning.registry import parse_planner
     from occsim.scenarios.loader import load_scenario
 
+    if not SEED_MIN <= args.seed <= SEED_MAX:
+        raise OccsimInputError(f"--seed must be between {SEED_MIN} and {SEED_MAX} (SUMO's seed is a 32-bit "
+                               f"integer), got {args.seed}")
     backend, gui = _backend_options(args)
     scenario = load_scenario(args.scenario, args.set or ())
     kind = parse_planner(args.planner)
     label = "".join(c if c.isalnum() or c in "_-" else "_" for c in kind)
     out = Path(args.out) if args.out else Path("runs") / f"{scenario.name}_{label}_s{args.seed}"
     fcd = out / "fcd.xml" if args.fcd else None
-    if fcd:
-        out.mkdir(parents=True, exist_ok=True)
-    result = run_episode(scenario, kind, seed=args.seed, fcd_file=fcd, backend=backend, gui=gui)
-    write_trace(out / "trace.parquet", result.trace)
-    write_summary(out / "summary.json", result.summary)
+    created = not out.exists()
+    top = out  # the outermost folder this run would create
+    while not top.parent.exists():
+        top = top.parent
+    try:
+        if fcd:
+            out.mkdir(parents=True, exist_ok=True)
+        result = run_episode(scenario, kind, seed=args.seed, fcd_file=fcd, backend=backend, gui=gui)
+        write_run_outputs(out / "trace.parquet", result.trace, out / "summary.json", result.summary)
+    except BaseException:
+        if created:  # nothing half-written: a folder this run made goes with it
+            shutil.rmtree(top, ignore_errors=True)
+        raise
     s = result.summary
     print(f"{s['scenario']} [{s['planner']}, seed {s['seed']}]: progress {s['progress_m']:.1f} m in "
           f"{s['sim_time_s']:.1f} s, goal {'reached' if s['goal_reached'] else 'not reached'}, "
@@ -53,11 +70,11 @@ def _backend_options(args: argparse.Namespace):
     if unknown:
         raise OccsimInputError(f"--gui-layers: unknown layer {unknown[0]!r} (choose from {', '.join(LAYERS)}, or none)")
     delay = 100.0 if args.gui_delay is None else args.gui_delay
-    if delay < 0:
-        raise OccsimInputError(f"--gui-delay must be >= 0, got {delay}")
+    if not (math.isfinite(delay) and delay >= 0):
+        raise OccsimInputError(f"--gui-delay must be a finite number >= 0, got {delay}")
     shot_t = 4.0 if args.screenshot_at is None else args.screenshot_at
-    if shot_t < 0:
-        raise OccsimInputError(f"--screenshot-at must be >= 0, got {shot_t}")
+    if not (math.isfinite(shot_t) and shot_t >= 0):
+        raise OccsimInputError(f"--screenshot-at must be a finite number >= 0, got {shot_t}")
     if args.screenshot is not None and not args.screenshot.lower().endswith(".png"):
         raise OccsimInputError(f"--screenshot must name a .png file, got {args.screenshot!r}")
     check_backend(Backend.GUI)
@@ -81,6 +98,15 @@ def _runner_factory(args: argparse.Namespace):
     return lambda: make_runner(args.workers, args.dask)
 
 
+def _connected(runner):
+    """Connect a Dask runner now, before anything is written: a scheduler that does not
+    answer is a one-line error with the output folder untouched. (A process pool is started
+    by the batch only if there is something to run.)"""
+    from occsim.batch.dask_runner import DaskRunner
+
+    return runner if isinstance(runner, DaskRunner) else contextlib.nullcontext(runner)
+
+
 def _cmd_batch(args: argparse.Namespace) -> int:
     from occsim.batch.runner import RUNS_TABLE, run_batch
     from occsim.batch.grid import load_experiment
@@ -88,8 +114,9 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     experiment = load_experiment(args.experiment)  # the whole grid is validated before any run
     runner = _runner_factory(args)()
     out = Path(args.out) if args.out else Path("results") / experiment.name
-    result = run_batch(experiment, out, runner, retry_errors=args.retry_errors, fresh=args.fresh,
-                       progress=not args.no_progress)
+    with _connected(runner):
+        result = run_batch(experiment, out, runner, retry_errors=args.retry_errors, fresh=args.fresh,
+                           progress=not args.no_progress)
     print(f"{experiment.name}: {len(result.table)} runs ({result.executed} run now, {result.skipped} already done), "
           f"{result.errors} errors -> {out / RUNS_TABLE}")
     if result.errors:
@@ -170,8 +197,9 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
     config = select(load_campaign(args.config or CAMPAIGN_TOML), names, episodes=args.episodes, planners=planners,
                     seed=args.seed, falsify_iterations=args.falsify_iterations)
     out = Path(args.out) if args.out else DEFAULT_OUT
-    result, search = run_with_search(config, out, _runner_factory(args)(), progress=not args.no_progress,
-                                     fresh=args.fresh)
+    runner = _runner_factory(args)()
+    with _connected(runner):
+        result, search = run_with_search(config, out, runner, progress=not args.no_progress, fresh=args.fresh)
     print(result.markdown, end="")
     if search is not None:
         print("\nfalsification search (closest approach per scenario x planner):")
@@ -182,8 +210,15 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
     return 1 if safe_planner_collided(result, search) else 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with the one-line error of every other bad input (exit 2, no usage block)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="occsim", description="SUMO co-simulation harness for safe "
+    p = _Parser(prog="occsim", description="SUMO co-simulation harness for safe "
                                 "occlusion-aware driving (hybrid-game planner vs FRS baseline).")
     sub = p.add_subparsers(dest="command", required=True)
 

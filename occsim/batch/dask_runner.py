@@ -5,6 +5,7 @@ the same paths (a shared file system) as the submitting machine."""
 from __future__ import annotations
 
 import logging
+import socket
 from typing import Iterator
 
 from occsim.errors import OccsimInputError
@@ -12,6 +13,38 @@ from occsim.batch.grid import RunSpec
 from occsim.batch.worker import STATUS_ERROR, RunOutcome, execute, one_line, parameter_row
 
 LOCAL = "local"
+# How long a scheduler may take to accept a TCP connection before it counts as not answering [s]
+PROBE_TIMEOUT_S = 3.0
+DEFAULT_PORT = 8786
+
+
+def probe_scheduler(address: str, timeout_s: float = PROBE_TIMEOUT_S) -> None:
+    """Raise :class:`OccsimInputError` (one line) unless a scheduler seems to answer at a
+    ``tcp://`` or ``tls://`` address within ``timeout_s``: something accepts the connection
+    and, over plain TCP, sends the greeting a Dask server sends first. distributed's own
+    connect retries for its whole timeout, and then waits for that greeting without any
+    (a silent listener would hang a batch for ever). Other schemes (``inproc://``,
+    ``ws://``, ...) are left to distributed."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        scheme, location = parse_address(address, strict=False)
+        if scheme not in ("tcp", "tls"):
+            return
+        host, port = parse_host_port(location, DEFAULT_PORT)
+    except ValueError as exc:
+        raise OccsimInputError(f"--dask: not a scheduler address {address!r} ({exc})") from None
+    problem = None
+    try:
+        with socket.create_connection((host, port), timeout=timeout_s) as sock:
+            if scheme == "tcp" and not sock.recv(1):
+                problem = "it closed the connection without a Dask greeting"
+    except TimeoutError:
+        problem = f"no answer within {timeout_s:g} s"
+    except OSError as exc:
+        problem = exc.strerror or str(exc)
+    if problem is not None:
+        raise OccsimInputError(f"cannot reach the Dask scheduler at {address}: {problem}")
 
 
 class DaskRunner:
@@ -37,12 +70,28 @@ class DaskRunner:
                                              dashboard_address=None, silence_logs=logging.ERROR)
                 self._client = Client(self._cluster)
             else:
+                probe_scheduler(self.address)
                 self._client = Client(self.address, timeout="10s")
+        except OccsimInputError:
+            self._abandon()
+            raise
         except (OSError, TimeoutError) as exc:
-            self._depth = 1
-            self.__exit__()
+            self._abandon()
             raise OccsimInputError(f"cannot reach the Dask scheduler at {self.address}: {one_line(exc)}") from None
+        except Exception as exc:
+            if self.address == LOCAL:
+                self._abandon()
+                raise
+            # something answered, but not as a scheduler (distributed fails in many ways then)
+            self._abandon()
+            raise OccsimInputError(f"no Dask scheduler at {self.address} (it answered, but the handshake "
+                                   f"failed: {one_line(exc)})") from None
         return self
+
+    def _abandon(self) -> None:
+        """Close whatever a failed connection attempt opened."""
+        self._depth = 1
+        self.__exit__()
 
     def __exit__(self, *exc) -> None:
         self._depth -= 1

@@ -2,7 +2,8 @@
 
 It is the durable record a killed batch resumes from; ``runs.parquet`` is rebuilt from it.
 A kill mid-write leaves at most one partial last line, which reading skips and the next
-append seals off with a newline.
+append seals off with a newline. So does a failed write (a full disk): it raises a one-line
+:class:`OccsimInputError` and every line before it stays readable.
 """
 
 from __future__ import annotations
@@ -10,6 +11,8 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+
+from occsim.errors import OccsimInputError
 
 
 def _plain(value):
@@ -28,16 +31,30 @@ class Journal:
     def __enter__(self) -> "Journal":
         self.path.parent.mkdir(parents=True, exist_ok=True)
         needs_newline = self.path.exists() and self.path.stat().st_size > 0 and not self._ends_with_newline()
-        self._fh = open(self.path, "a", encoding="utf-8")
-        if needs_newline:
-            self._fh.write("\n")
-            self._sync()
+        try:
+            self._fh = open(self.path, "a", encoding="utf-8")
+            if needs_newline:
+                self._fh.write("\n")
+                self._sync()
+        except OSError as exc:
+            self.__exit__(OSError)
+            raise self._failed(exc) from None
         return self
 
     def __exit__(self, *exc) -> None:
         if self._fh is not None:
-            self._fh.close()
-            self._fh = None
+            fh, self._fh = self._fh, None
+            try:
+                fh.close()
+            except OSError as failure:
+                # what a failed write left in the buffer cannot be written either; the lines
+                # before it are on disk. Report it unless another error is on its way out.
+                if not exc or exc[0] is None:
+                    raise self._failed(failure) from None
+
+    def _failed(self, exc: OSError) -> OccsimInputError:
+        reason = exc.strerror or str(exc)
+        return OccsimInputError(f"cannot write {self.path}: {reason}")
 
     def _ends_with_newline(self) -> bool:
         with open(self.path, "rb") as fh:
@@ -52,8 +69,12 @@ class Journal:
         """Write one row and make it durable before returning."""
         if self._fh is None:
             raise RuntimeError("journal is not open (use it as a context manager)")
-        self._fh.write(json.dumps(row, default=_plain) + "\n")
-        self._sync()
+        line = json.dumps(row, default=_plain) + "\n"
+        try:
+            self._fh.write(line)
+            self._sync()
+        except OSError as exc:
+            raise self._failed(exc) from None
 
     def read(self) -> dict[str, dict]:
         """run_id -> its latest row (a run journalled twice keeps the last record)."""

@@ -173,22 +173,40 @@ def _run_locked(experiment: Experiment, out_dir: Path, runner, retry_errors: boo
             with runner as r, Journal(out_dir / JOURNAL) as journal:
                 for outcome in r.run(todo):
                     row = outcome.row
-                    if outcome.trace is not None:
-                        write_trace(trace_path(out_dir, row["run_id"]), outcome.trace)
-                    if outcome.scene is not None:
-                        write_trace(scene_path(out_dir, row["run_id"]), outcome.scene)
-                    journal.append(row)
-                    rows[row["run_id"]] = row
+                    try:
+                        if outcome.trace is not None:
+                            write_trace(trace_path(out_dir, row["run_id"]), outcome.trace)
+                        if outcome.scene is not None:
+                            write_trace(scene_path(out_dir, row["run_id"]), outcome.scene)
+                        journal.append(row)
+                        rows[row["run_id"]] = row
+                        writer.maybe_write()
+                    except OccsimInputError as exc:  # a full disk: what is journalled stays
+                        raise _kept(exc, out_dir, len(rows)) from None
                     executed += 1
                     n_err += row["status"] == STATUS_ERROR
                     bar.set_postfix(failed=n_err, refresh=False)
                     bar.update(1)
-                    writer.maybe_write()
-    finally:
+    except BaseException:
         bar.close()
+        try:
+            writer.flush()
+        except OccsimInputError:
+            pass  # the journal is the record; runs.parquet is rebuilt from it on resume
+        raise
+    bar.close()
+    try:
         frame = writer.flush()
+    except OccsimInputError as exc:
+        raise _kept(exc, out_dir, len(rows)) from None
     errors = int((frame["status"] == STATUS_ERROR).sum()) if len(frame) else 0
     return BatchResult(out_dir, frame, executed, skipped, errors, time.perf_counter() - t0)
+
+
+def _kept(exc: OccsimInputError, out_dir: Path, journalled: int) -> OccsimInputError:
+    """A failed write of a batch, with what survives it: every run journalled so far."""
+    return OccsimInputError(f"{exc}; the {journalled} runs journalled so far are kept in {out_dir / JOURNAL}: "
+                            "free space and rerun the same command to resume")
 
 
 def make_runner(workers: int | None = None, dask: str | None = None):

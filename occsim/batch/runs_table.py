@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import pandas as pd
+
+from occsim.batch.outputs import temporary_beside, write_failed
 
 ID_COLUMNS = ["run_id", "status", "error", "scenario", "scenario_name", "variant", "planner", "seed", "overrides",
               "scenario_digest", "code_digest"]
@@ -55,20 +56,20 @@ def runs_frame(rows: list[dict]) -> pd.DataFrame:
 
 
 def write_runs_table(path: Path, frame: pd.DataFrame) -> None:
-    """Atomic: readers see the old table or the new one, never a partial file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
+    """Atomic: readers see the old table or the new one, never a partial file (a failed write,
+    a full disk say, leaves the old one and raises a one-line :class:`OccsimInputError`)."""
+    def write(tmp: str) -> None:
         frame.to_parquet(tmp, index=False)
         with open(tmp, "rb") as fh:
             os.fsync(fh.fileno())
+
+    path = Path(path)
+    tmp = temporary_beside(path, write, ".tmp")
+    try:
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    except OSError as exc:
+        os.unlink(tmp)
+        raise write_failed(path, exc) from None
 
 
 def comparable(frame: pd.DataFrame) -> pd.DataFrame:

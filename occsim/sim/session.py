@@ -11,6 +11,7 @@ import io
 import os
 import socket
 import sys
+import tempfile
 from enum import Enum
 from pathlib import Path
 from types import ModuleType
@@ -68,6 +69,53 @@ def x_display_reachable(display: str, timeout_s: float = 2.0) -> bool:
     return True
 
 
+def _sumo_errors(text: str) -> list[str]:
+    """SUMO's own errors (``Error: ...``, with their indented continuation lines joined) in
+    what it wrote to stderr."""
+    errors: list[str] = []
+    open_error = False
+    for line in text.splitlines():
+        if line.startswith("Error:"):
+            errors.append(line.strip())
+            open_error = True
+        elif open_error and line[:1].isspace() and line.strip():
+            errors[-1] += " " + line.strip()
+        else:
+            open_error = False
+    return errors
+
+
+def start_libsumo(module: ModuleType, command: list[str]) -> None:
+    """``libsumo.start`` with SUMO's stderr captured: a start-up that SUMO refuses (a file it
+    cannot load, an id defined twice, an option it cannot parse) raises
+    :class:`OccsimInputError` with SUMO's first error line instead of libsumo's bare
+    "Process Error". What SUMO writes while starting normally is passed on to stderr.
+
+    SUMO writes to file descriptor 2 from C++, so the capture swaps that descriptor for a
+    temporary file for the duration of the call."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    failure = None
+    with tempfile.TemporaryFile() as captured:
+        os.dup2(captured.fileno(), 2)
+        try:
+            module.start(command)
+        except module.TraCIException as exc:
+            failure = exc
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        captured.seek(0)
+        text = captured.read().decode(errors="replace")
+    if failure is None:
+        sys.stderr.write(text)
+        return
+    errors = _sumo_errors(text)
+    said = errors[0].removeprefix("Error:").strip() if errors else (str(failure).strip().splitlines() or ["no message"])[0]
+    more = f" (and {len(errors) - 1} more error{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
+    raise OccsimInputError(f"SUMO refused to start: {said}{more}") from None
+
+
 class SumoSession:
     """Starts SUMO with occsim's options and closes it on exit.
 
@@ -118,7 +166,7 @@ class SumoSession:
         if self.backend is Backend.LIBSUMO:
             import libsumo as module  # lazy: importing occsim never loads SUMO
 
-            module.start(self.command())
+            start_libsumo(module, self.command())
         else:
             import traci as module
 

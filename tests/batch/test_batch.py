@@ -122,3 +122,24 @@ def test_a_second_batch_on_a_folder_in_use_is_refused_before_running(small_grid,
             run_batch(experiment, out, ProcessRunner(1), progress=False)
     assert f"in use by another batch (pid {os.getpid()})" in str(info.value)
     assert not (out / JOURNAL).exists()
+
+
+def test_the_fail_fast_probe_lets_a_real_scheduler_through():
+    """The probe that makes a dead --dask address fail in seconds (tests/cli) must not refuse a
+    live one: a TCP scheduler greets first, which the probe waits for."""
+    import logging
+    import time
+
+    from distributed import LocalCluster
+
+    from occsim.batch.dask_runner import probe_scheduler
+
+    with LocalCluster(n_workers=0, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster:
+        address = cluster.scheduler_address
+        assert address.startswith("tcp://127.0.0.1:")
+        t0 = time.monotonic()
+        probe_scheduler(address)
+        with DaskRunner(address) as runner:
+            assert runner.workers == 0
+        assert time.monotonic() - t0 < 3.0

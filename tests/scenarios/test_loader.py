@@ -240,3 +240,27 @@ def test_nan_written_in_a_scenario_file_is_refused_like_an_override(tmp_path):
     assert _one_line(str(f)) == "sensor.range_m must be a finite number > 0, got nan"
     f.write_text('extends = "summit"\n[[pursuer]]\nroute = ["E0"]\nlane = "E0_0"\npos_m = 10.0\nspeed_mps = +inf\n')
     assert _one_line(str(f)) == "pursuer.0.speed_mps must be a finite number >= 0, got inf"
+
+
+@pytest.mark.parametrize("overrides, message", [
+    (['additional=["nope.add.xml"]'], "additional file not found: nope.add.xml"),
+    (['route_files=["nope.rou.xml"]'], "route_files file not found: nope.rou.xml"),
+    (['parked.0.lane="Q_0"'], "parked.0.lane 'Q_0' is not in the network"),
+    (['pursuer.0.lane="Q_0"'], "pursuer.0.lane 'Q_0' is not in the network"),
+    (["pursuer.0.pos_m=900"], "pursuer.0.pos_m = 900 is beyond the end of lane 'W2J_0' (192.50 m)"),
+])
+def test_files_lanes_and_positions_that_do_not_exist(overrides, message):
+    assert message in _one_line("junction_pass", overrides)
+
+
+def test_a_network_of_another_kind_and_broken_extends_chains(tmp_path):
+    other = tmp_path / "roads.xml"
+    other.write_text("<net/>")
+    assert _one_line("junction_pass", [f'network="{other}"']) == \
+        f"network must be a built-in name, a .net.xml or a .sumocfg: {other}"
+    a, b = tmp_path / "a.toml", tmp_path / "b.toml"
+    a.write_text('extends = "b.toml"\n')
+    b.write_text('extends = "a.toml"\n')
+    assert _one_line(str(a)).startswith("extends chain too deep at ")
+    a.write_text("extends = 3\n")
+    assert _one_line(str(a)) == f"extends must be a scenario name or path in {a}"

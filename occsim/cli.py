@@ -135,7 +135,11 @@ def _cmd_report(args: argparse.Namespace) -> int:
     table = folder / RUNS_TABLE
     if not table.exists():
         raise OccsimInputError(f"no {RUNS_TABLE} in {folder} (run `occsim batch` first)")
-    runs = pd.read_parquet(table)
+    try:
+        runs = pd.read_parquet(table)
+    except Exception as exc:  # pyarrow's errors for a file that is not (or no longer) parquet
+        text = str(exc).strip().splitlines()
+        raise OccsimInputError(f"cannot read {table}: {text[0] if text else type(exc).__name__}") from None
     if not len(runs):
         raise OccsimInputError(f"{table} has no runs")
     _, md = write_report(runs, folder)

@@ -211,3 +211,16 @@ def test_a_full_disk_while_writing_a_run_leaves_no_half_output(tmp_path, monkeyp
     assert {name: (out / name).read_bytes() for name in before} == before
     assert sorted(p.name for p in out.iterdir()) == ["summary.json", "trace.parquet"]  # no temporaries
     assert len(pd.read_parquet(out / "trace.parquet")) == json.loads(before["summary.json"])["ticks"] == 6
+
+
+def test_report_on_a_folder_without_a_readable_runs_table_is_one_line(tmp_path, capsys):
+    assert main(["report", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == f"occsim: error: no runs.parquet in {tmp_path} (run `occsim batch` first)\n"
+    (tmp_path / "runs.parquet").write_bytes(b"PAR1 not really")
+    assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"occsim: error: cannot read {tmp_path / 'runs.parquet'}: ") and err.count("\n") == 1
+    pd.DataFrame({"run_id": []}).to_parquet(tmp_path / "runs.parquet")
+    assert main(["report", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == f"occsim: error: {tmp_path / 'runs.parquet'} has no runs\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["runs.parquet"]

@@ -223,7 +223,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="occsim", description="SUMO co-simulation harness for safe "
-                                "occlusion-aware driving (hybrid-game planner vs FRS baseline).")
+                "occlusion-aware driving (hybrid-game planner vs FRS baseline).")
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("run", help="run one episode; writes summary.json and trace.parquet")

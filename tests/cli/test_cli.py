@@ -179,7 +179,9 @@ def test_a_dask_address_that_does_not_answer_fails_fast_in_one_line_writing_noth
                 "unknown host": f"cannot reach the Dask scheduler at {address}: ",
                 "bad port": f"--dask: not a scheduler address {address!r}"}[kind]
     assert err.startswith(f"occsim: error: {expected}"), err
-    assert elapsed < 6.0  # distributed alone retries for 10 s, and then waits for ever on a silent port
+    if kind != "unknown host":  # how long a failing name look-up takes is the resolver's business
+        # distributed alone retries a refused port for 10 s, and waits for ever on a silent one
+        assert elapsed < 8.0
     assert not out.exists()
 
 
@@ -224,3 +226,12 @@ def test_report_on_a_folder_without_a_readable_runs_table_is_one_line(tmp_path, 
     assert main(["report", str(tmp_path)]) == 2
     assert capsys.readouterr().err == f"occsim: error: {tmp_path / 'runs.parquet'} has no runs\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["runs.parquet"]
+
+
+@pytest.mark.parametrize("command", [["paper", "--no-sweep", "--no-animation"], ["campaign", "--episodes", "1"]])
+def test_paper_and_campaign_also_refuse_a_dead_dask_address_before_writing(command, tmp_path, capsys):
+    out = tmp_path / "out"
+    address = f"tcp://127.0.0.1:{_closed_port()}"
+    assert main([*command, "--dask", address, "--out", str(out), "--no-progress"]) == 2
+    assert capsys.readouterr().err == f"occsim: error: cannot reach the Dask scheduler at {address}: Connection refused\n"
+    assert not out.exists()

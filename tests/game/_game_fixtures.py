@@ -59,6 +59,22 @@ def rects_overlap(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     return ~sep
 
 
+def rects_gap(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """Euclidean distance between rectangles given by corners (..., 4, 2), 0 where they
+    overlap: for two disjoint convex polygons the nearest points include a vertex of one, so
+    the gap is the smallest vertex-to-edge distance either way."""
+    best = np.full(A.shape[:-2], np.inf)
+    for P, Q in ((A, B), (B, A)):
+        for e in range(4):
+            a = Q[..., e, :][..., None, :]
+            b = Q[..., (e + 1) % 4, :][..., None, :]
+            ab = b - a
+            w = np.clip(np.einsum("...qd,...qd->...q", P - a, ab) / np.einsum("...qd,...qd->...q", ab, ab), 0.0, 1.0)
+            dist = np.hypot(*np.moveaxis(P - a - w[..., None] * ab, -1, 0))
+            best = np.minimum(best, dist.min(axis=-1))
+    return np.where(rects_overlap(A, B), 0.0, best)
+
+
 def ego_poses(ctx: GameContext, s, l, v_lon, v_lat):
     """Cartesian pose of the ego footprint centre for Frenet states (any shape)."""
     path = ctx.route.path
@@ -139,7 +155,7 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
                      front0: np.ndarray, v0: np.ndarray, length: np.ndarray, width: np.ndarray,
                      accel: np.ndarray, vcap: np.ndarray, dt: float, t_end: np.ndarray,
                      follower: str = "as_needed", floor: tuple[np.ndarray, np.ndarray] | None = None,
-                     with_possible: bool = False):
+                     with_possible: bool = False, gap_within: float = 0.0):
     """Execute manoeuvres against pursuers and report collisions.
 
     Pair i: the ego from ego0[i] executing man[i] (a Manoeuvre, closed form) until t_end[i];
@@ -154,6 +170,8 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     first lane, braking at the ODD's d_obs (an admissible pursuer never forces it harder);
     strategies that would let it fall behind that front are impossible and never count as hits (unless it is braking as the ego's follower); with
     ``with_possible`` the (N, S) mask of the others is returned too. Returns (N, S): the footprints overlapped at some sample time.
+    ``gap_within`` > 0: also return the (N, S) closest approach of the footprints over the
+    sample times [m], exact where it is below ``gap_within`` (at least ``gap_within`` otherwise), last.
     """
     lim: EgoLimits = ctx.limits
     d = ctx.odd.d_max
@@ -176,7 +194,8 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     v = np.repeat(v0[:, None], n_strat, axis=1).astype(float)
     hit = np.zeros((n_pairs, n_strat), dtype=bool)
     impossible = np.zeros((n_pairs, n_strat), dtype=bool)
-    reach = np.hypot(lim.length, lim.width) / 2 + np.hypot(length, width)[:, None] / 2 + 0.05
+    reach = np.hypot(lim.length, lim.width) / 2 + np.hypot(length, width)[:, None] / 2 + 0.05 + gap_within
+    closest = np.full((n_pairs, n_strat), max(gap_within, 0.0))
     for k in range(n_t):
         px, py, ph, _ = bank.at(pid, x - length[:, None] / 2)
         plane = bank.at(pid, x)[3]
@@ -185,7 +204,12 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
             ii, ss = np.nonzero(near)
             pc = corners(px[ii, ss], py[ii, ss], ph[ii, ss], length[ii], width[ii])
             ec = corners(ex[ii, k], ey[ii, k], eh[ii, k], lim.length, lim.width)
-            ov = rects_overlap(pc, ec)
+            if gap_within > 0.0:
+                gp = rects_gap(pc, ec)
+                np.minimum.at(closest, (ii, ss), np.minimum(gp, gap_within))
+                ov = gp <= 0.0
+            else:
+                ov = rects_overlap(pc, ec)
             hit[ii[ov], ss[ov]] = True
         duty = np.zeros((n_pairs, n_strat), dtype=bool)
         gap = np.full((n_pairs, n_strat), np.inf)
@@ -221,4 +245,8 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
             impossible |= (x < f - 1e-9) & ~duty
     if floor is not None:
         hit &= ~impossible
-    return (hit, ~impossible) if with_possible else hit
+        closest = np.where(impossible, gap_within, closest)
+    out = (hit, ~impossible) if with_possible else (hit,)
+    if gap_within > 0.0:
+        out += (closest,)
+    return out if len(out) > 1 else out[0]

@@ -1,6 +1,7 @@
 """PlanSafe's accept/reject boundary against hand-derived ones, on geometries simple enough
-to solve: a stopped car hidden beyond the summit's crest, and a car crossing a right-angle
-junction (the four-way example's network) in front of an ego that must drive on.
+to solve: a stopped car hidden beyond the summit's crest, a car crossing a right-angle
+junction (the four-way example's network) in front of an ego that must drive on, and an
+oncoming car on the straight road of the overtaking family while the ego returns to its lane.
 
 Each case sweeps the gap D between the ego and the shadow's near edge through the derived
 boundary in 5 cm steps and asserts that PlanSafe rejects every gap below it and accepts every
@@ -22,6 +23,7 @@ import pytest
 
 from _game_fixtures import PathBank, context, simulate_pursuit
 from occsim.game.closed_loop import plan_safe
+from occsim.game.danger import rollout_danger
 from occsim.game.context import GameContext
 from occsim.game.ego import EgoState
 from occsim.game.manoeuvres import Longitudinal, RolloutStatus, roll_out
@@ -170,3 +172,73 @@ def test_crossing_car_from_the_accepted_boundary_only_just_misses():
             assert not hit.any(), (s0, v_hi, g)
             closest.append(gap.min())
     assert max(closest) < 1.3, np.round(closest, 2)
+
+
+# ------------------------------------------------------------------ an oncoming car on a straight road
+
+@lru_cache(maxsize=None)
+def _return_exposure(s0: float, v: float, T: float):
+    """Times t [s] and, while the ego's footprint still reaches into the oncoming lane's strip
+    (route l in [1.75, 5.25]), the largest route s of the part inside it [m] (-inf after),
+    for the ego holding speed v from (s0, l = 3.5) and moving to l = 0 by the cubic Hermite
+    l(t) = 3.5 (1 - 3 u^2 + 2 u^3), u = t / T, heading atan(l'(t) / v); exact polygon clipping
+    every 1 ms."""
+    import shapely
+
+    strip = shapely.box(s0 - 50.0, 1.75, s0 + 200.0, 5.25)
+    ts = np.arange(0.0, T, 0.001)
+    u = ts / T
+    lat = 3.5 * (1 - 3 * u ** 2 + 2 * u ** 3)
+    psi = np.arctan2(3.5 * (6 * u ** 2 - 6 * u) / T, v)
+    front = np.full(len(ts), -np.inf)
+    for i, t in enumerate(ts):
+        c, h = np.array([s0 + v * t, lat[i]]), np.array([math.cos(psi[i]), math.sin(psi[i])])
+        n = np.array([-h[1], h[0]])
+        body = shapely.Polygon([c + a * 2.25 * h + b * 0.9 * n for a, b in ((1, 1), (-1, 1), (-1, -1), (1, -1))])
+        part = body.intersection(strip)
+        if not part.is_empty:
+            front[i] = part.bounds[2]
+    return ts, front
+
+
+@pytest.mark.parametrize("v", [8.0, 14.0, 20.0])
+@pytest.mark.parametrize("v_hi", [0.0, 10.0, 20.0])
+def test_oncoming_car_while_the_ego_returns_to_its_lane(v, v_hi):
+    """The overtaking family's straight road, no truck: the ego on the oncoming lane's centre
+    (l = 3.5) at v, the manoeuvre "hold speed, back to the own lane's centre". Its lateral move
+    is the cubic Hermite as short as |a_lat| <= 4 m/s^2 allows (peak 6 x 3.5 / T^2), so
+    T = sqrt(6 x 3.5 / 4) = 2.291 s (the heading bound, peak lateral speed 1.5 x 3.5 / T = 2.29 m/s
+    against v tan 0.4, does not bind from 5.5 m/s on). An oncoming car (the strip's whole
+    width, front at D ahead of the ego's front bumper, speed at most v_hi, a_max 4 up to the
+    lane's 20 m/s) catches it iff its front reaches the part of the footprint still inside the
+    strip before that part leaves: D_true = max over t of [front_in_strip(t) - front(0) +
+    dmax(v_hi, t)] (``_return_exposure``, by exact clipping). The danger test's boundary for
+    this manoeuvre must lie in [D_true, D_late], where D_late takes the ego's whole front bumper
+    as in the lane for 0.3 s after the footprint has left it (the step bound plus the tables'
+    inflation, which a lane change crosses at a shallow angle):
+    D_late = v (T_x + 0.3) + dmax(v_hi, T_x + 0.3). The boundary measured, 5-12 m beyond D_true
+    at these speeds, is why the extremal test's overtaking cases need a pursuer 6 m closer."""
+    ctx = context("overtake")
+    k = ctx.graph.index("-E0_0")
+    s0 = 800.0
+    ego = EgoState(s0, 3.5, v)
+    r = roll_out(ego, None, ctx)
+    m = [q for q in range(len(r)) if r.status[q] == RolloutStatus.FEASIBLE
+         and r.manoeuvres[q].longitudinal is Longitudinal.HOLD and r.manoeuvres[q].l_target == 0.0][0]
+    T = math.sqrt(6 * 3.5 / ctx.manoeuvres.a_lat)
+    assert r.manoeuvres[m].lat_duration == pytest.approx(T, abs=1e-3) and r.manoeuvres[m].lat_delay == 0.0
+    ts, front = _return_exposure(s0, v, T)
+    inside = np.isfinite(front)
+    t_x = float(ts[inside].max())
+    V = float(ctx.lane_vmax[k])
+    d_true = max(front[i] - (s0 + 2.25) + _dmax(v_hi, ts[i], V) for i in np.nonzero(inside)[0])
+    d_late = v * (t_x + 0.3) + _dmax(v_hi, t_x + 0.3, V)
+
+    def caught(gap):
+        rear = 2000.0 - (s0 + 2.25 + gap) - 3.0     # the lane runs against the route
+        return bool(rollout_danger(ego, None, ctx, k, [rear], [v_hi], 3.0)[m, 0])
+
+    gaps = np.arange(d_true - 1.5, d_late + 1.5, 4 * STEP)
+    verdict = np.array([caught(g) for g in gaps])
+    assert verdict[gaps <= d_true].all(), (d_true, gaps[~verdict & (gaps <= d_true)])
+    assert not verdict[gaps >= d_late].any(), (d_late, gaps[verdict & (gaps >= d_late)])

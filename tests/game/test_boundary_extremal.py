@@ -169,7 +169,7 @@ def _extremal_runs(scene: str, seed: int, n: int, shifts=(0.0,)):
     vcap = np.array([max(max(ctx.lane_vmax[j] for j, _ in all_paths[i]), v) for i, v in zip(pid, speeds)])
     case_of = np.array(case_of)
     order = np.argsort(ends)
-    hit_case, closest = {}, np.full(len(cases), np.inf)
+    hit_case, closest, detail = {}, np.full(len(cases), np.inf), None
     for shift in shifts:
         hit = np.zeros((n_pairs, len(strat)), dtype=bool)
         gap = np.zeros((n_pairs, len(strat)))

@@ -17,6 +17,7 @@ from occsim.episode.overlays import Overlays
 from occsim.episode.scene import SCENE_COLUMNS, scene_records
 from occsim.episode.sensing import ObservationTracker, SensorFrame, pursuer_mask, sense
 from occsim.episode.setup import EpisodeContext
+from occsim.episode.timing import EpisodeTimings, StageClock
 from occsim.episode.trace import TraceRow, trace_frame
 from occsim.game.ego import EgoState
 from occsim.hidden.hidden_set import HiddenSet
@@ -40,11 +41,14 @@ class EpisodeResult:
         trace: one row per tick (trace.parquet, columns ``trace.TRACE_COLUMNS``).
         scene: with ``record_scene``, one row per tick and other vehicle (columns
             ``scene.SCENE_COLUMNS``: poses for bird's-eye animations); otherwise None.
+        timings: where the episode's wall time went, by stage of the tick
+            (``timing.EpisodeTimings``; kept out of the summary and the trace).
     """
 
     summary: dict
     trace: pd.DataFrame
     scene: pd.DataFrame | None = None
+    timings: EpisodeTimings | None = None
 
 
 def ego_command(route: Route, state: EgoState) -> EgoCommand:
@@ -142,6 +146,7 @@ class _Episode:
     def __init__(self, ctx: EpisodeContext, harness: Harness, planner: Planner, record_scene: bool,
                  observer: Observer | None, gui: GuiOptions | None = None):
         self.ctx, self.h, self.planner = ctx, harness, planner
+        self.clock = StageClock()
         self.record_scene, self.observer = record_scene, observer
         view = harness.gui_view(gui.layers) if gui is not None else None
         self.overlays = Overlays(view, ctx.sensing, ctx.planning.game) if view is not None else None
@@ -186,19 +191,23 @@ class _Episode:
         """This tick's observation (the tracker's split of the detected vehicles, the hidden
         set) and the planner's decision on it, with the planner's wall time [ms]."""
         snap, s = self.snap, self.state
+        t = time.perf_counter()
         detected, obstacles, adversaries = self.tracker.update(snap, self.frame.detected)
         self.surprises.record(snap.t, detected, obstacles)
         self.state = EgoState(s=s.s, l=s.l, v_lon=s.v_lon, v_lat=s.v_lat, t=snap.t)
         obs = Observation(t=snap.t, ego=self.state, speed_limit=self.ctx.planning.speed_limit(self.state.s),
                           obstacles=obstacles, adversaries=adversaries, hidden=self.hidden, detected=detected,
                           visibility=self.frame.visibility)
+        self.clock.lap("tracking", t)
         if self.observer is not None:
             self.observer(obs, self.ctx.planning)
         if self.overlays is not None:
             self._draw(obs)
         t0 = time.perf_counter()
         decision = self.planner.tick(obs, self.h.dt)
-        plan_ms = (time.perf_counter() - t0) * 1e3
+        spent = time.perf_counter() - t0
+        self.clock.add("planning", spent)
+        plan_ms = spent * 1e3
         self.mode = decision.mode.value
         self.surprised = self.surprises.surprised(float(decision.info.get("plan_t0", math.nan)), snap.t)
         return decision, plan_ms
@@ -215,9 +224,11 @@ class _Episode:
     def _record(self, decision: Decision | None, plan_ms: float) -> None:
         """The trace row of this tick: the state at t and the decision taken at t."""
         snap, state, limits = self.snap, self.state, self.ctx.limits
+        t = time.perf_counter()
         ego_c, rects, hit = _contacts(snap, limits.length, limits.width)
         pursuer = pursuer_mask(snap)
         gap = float(np.min(gaps(ego_c, rects[pursuer]))) if pursuer.any() else float("nan")
+        t = self.clock.lap("collision", t)
         self.sumo_partners.update(snap.sumo_collisions)
         if self.record_scene:
             self.scene_rows.extend(scene_records(snap))
@@ -239,17 +250,23 @@ class _Episode:
             verify_failed=bool(decision.info.get("verify_failed", False)) if decision else False,
             plan_t0=float(decision.info.get("plan_t0", math.nan)) if decision else math.nan,
             surprised=self.surprised if decision else True))
+        self.clock.lap("trace", t)
 
     def _advance(self) -> None:
         """Spawn the pursuers due, step SUMO with the ego's next state, sense, and bring the
         hidden set to the new time."""
-        h, dt, graph = self.h, self.h.dt, self.ctx.sensing.graph
+        h, dt, graph, clock = self.h, self.h.dt, self.ctx.sensing.graph, self.clock
+        t = time.perf_counter()
         t_next = self.snap.t + dt
         for i in spawn_from_hidden_set(h, t_next, lambda: self.hidden.propagate(dt), graph):
             self.admissible[i] = True
         fixed = h.due_pursuers(t_next, in_hidden_set=False)
-        self.snap = h.step(ego_command(self.ctx.route, self.state), self.snap)
-        self.frame = sense(self.ctx.sensing, self.snap)
+        t = clock.lap("hidden_set", t)
+        command = ego_command(self.ctx.route, self.state)
+        clock.lap("actuation", t)
+        self.snap = h.step(command, self.snap)   # its own parts: Harness.step_seconds
+        self.frame = sense(self.ctx.sensing, self.snap, clock)
+        t = time.perf_counter()
         now_seen = {self.snap.others.ids[k] for k in np.flatnonzero(self.frame.detected)}
         lost = self.tracker.lost(now_seen, dt, self.ctx.scenario.odd, self.ctx.planning.game.lane_vmax)
         if fixed or len(lost):
@@ -261,6 +278,7 @@ class _Episode:
             self.hidden = before.observe(self.frame.cleared)
         else:
             self.hidden = self.hidden.step(dt, self.frame.cleared)
+        clock.lap("hidden_set", t)
 
     def _lane_half_free(self, s: float) -> float:
         """Half the free width [m] of the ego's lane at route arc length ``s``."""
@@ -315,9 +333,21 @@ def run_episode(scenario: Scenario, planner_kind: str | PlannerKind, seed: int =
                  gui_delay_ms=gui.delay_ms if gui else 100.0) as h:
         ctx = EpisodeContext.build(scenario, net, route, h.static_polygons())
         episode = _Episode(ctx, h, make_planner(planner, ctx.planning), record_scene, observer, gui)
+        setup_end = time.perf_counter()
         episode.run()
+        loop_end = time.perf_counter()
+        # the harness timed its own parts of every step
+        for stage, seconds in h.step_seconds.items():
+            episode.clock.add(stage, seconds)
+    t = time.perf_counter()
     trace = trace_frame(episode.rows)
+    t_trace = episode.clock.lap("trace", t) - t
     summary = episode.summary(planner, seed, trace)
-    summary["wall_s"] = time.perf_counter() - wall0
+    wall_end = time.perf_counter()
+    summary["wall_s"] = wall_end - wall0
+    timings = EpisodeTimings.from_parts(ticks=len(episode.rows), wall_s=wall_end - wall0,
+                                        setup_s=setup_end - wall0,
+                                        finish_s=(wall_end - loop_end) - t_trace,
+                                        stages=episode.clock.seconds)
     scene = pd.DataFrame.from_records(episode.scene_rows, columns=SCENE_COLUMNS) if record_scene else None
-    return EpisodeResult(summary=summary, trace=trace, scene=scene)
+    return EpisodeResult(summary=summary, trace=trace, scene=scene, timings=timings)

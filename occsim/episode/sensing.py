@@ -9,10 +9,12 @@ and only detected vehicles' footprints count as occupied (cleared) space.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
+from occsim.episode.timing import StageClock
 from occsim.hidden.hidden_set import VisibleIntervals
 from occsim.road.lane_graph import LaneGraph, lanes_of_interest
 from occsim.perception.occluders import Occluders
@@ -92,7 +94,10 @@ def _axis_points(x, y, yaw, length, spacing=0.5) -> np.ndarray:
     return np.column_stack([x + u * np.cos(yaw), y + u * np.sin(yaw)])
 
 
-def sense(ctx: SensingContext, snap: Snapshot) -> SensorFrame:
+def sense(ctx: SensingContext, snap: Snapshot, clock: StageClock | None = None) -> SensorFrame:
+    """The detections and the field of view at ``snap``; with ``clock``, the time of each goes
+    to its ``detection`` and ``fov`` stages."""
+    t = time.perf_counter() if clock is not None else 0.0
     e = snap.ego
     sx, sy = e.x + ctx.offset_m * np.cos(e.yaw), e.y + ctx.offset_m * np.sin(e.yaw)
     sensor_z = float(ctx.road_z(np.array([[sx, sy]]), e.z)[0])
@@ -109,6 +114,8 @@ def sense(ctx: SensingContext, snap: Snapshot) -> SensorFrame:
             pts = np.column_stack([xy, ctx.road_z(xy, o.z[k])])
             vis, _ = visible_points(sensor, occ, pts, ctx.terrain, ctx.h_min)
             detected[k] = bool(vis.any())
+    if clock is not None:
+        t = clock.lap("detection", t)
     # detected vehicles are vehicle occluders (their footprints are known free of hidden
     # vehicles); undetected ones still block the view but clear nothing
     occ = ctx.statics
@@ -120,6 +127,8 @@ def sense(ctx: SensingContext, snap: Snapshot) -> SensorFrame:
         occ = occ.with_vehicles(o.x[detected], o.y[detected], o.yaw[detected], o.length[detected], o.width[detected])
     vis = lane_visibility(sensor, occ, ctx.samples, ctx.terrain, ctx.h_min)
     cleared = VisibleIntervals.from_mask(ctx.sample_lane, ctx.samples.s, vis.visible | vis.occupied, len(ctx.graph))
+    if clock is not None:
+        clock.lap("fov", t)
     return SensorFrame(visibility=vis, detected=detected, cleared=cleared)
 
 

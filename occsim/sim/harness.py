@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -94,6 +95,11 @@ class Harness:
         #: steps x vehicles braking harder than d_obs, not as the ego's follower (docs/DESIGN.md §1.1)
         self.obs_decel_violations = 0
         self.first_violation: tuple[float, str, float] | None = None   # (t [s], vehicle, deceleration [m/s^2])
+        #: wall time [s] spent in ``step`` so far, by part: ``sumo_step`` (SUMO's own
+        #: simulationStep), ``snapshot`` (reading the vehicles back) and ``actuation`` (the
+        #: rest of ``step``: spawning, the pursuers' speeds, the ego's moveToXY, counting
+        #: d_obs violations); the episode's time budget reads it (``episode/timing.py``)
+        self.step_seconds = {"sumo_step": 0.0, "snapshot": 0.0, "actuation": 0.0}
 
     # -- lifecycle --------------------------------------------------------------------------
     def __enter__(self) -> "Harness":
@@ -287,13 +293,21 @@ class Harness:
 
     def step(self, cmd: EgoCommand, last: Snapshot | None = None) -> Snapshot:
         """Apply the ego command, drive the pursuers, advance SUMO by one step."""
+        t0 = time.perf_counter()
         t_next = self.time + self.dt
         self._spawn_due(t_next)
         self._drive_pursuers(self.time, last)
         self.move_ego(cmd)
+        t1 = time.perf_counter()
         self.ls.simulationStep()
+        t2 = time.perf_counter()
         snap = self.snapshot()
+        t3 = time.perf_counter()
         self._count_decel_violations(snap)
+        spent = self.step_seconds
+        spent["sumo_step"] += t2 - t1
+        spent["snapshot"] += t3 - t2
+        spent["actuation"] += (t1 - t0) + (time.perf_counter() - t3)
         return snap
 
     def _count_decel_violations(self, snap: Snapshot) -> None:

@@ -149,13 +149,15 @@ def _add_runner_options(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from occsim.bench.suite import collect, format_table, write_json
+    from occsim.bench.suite import collect, format_table, tables_markdown, write_outputs
 
     figures = collect(quick=args.quick, progress=lambda msg: print(msg, file=sys.stderr))
     print(format_table(figures))
+    print()
+    print(tables_markdown(figures, args.quick))
     out = Path(args.json) if args.json else Path("results") / ("bench_quick.json" if args.quick else "bench.json")
-    write_json(out, figures)
-    print(f"-> {out}", file=sys.stderr)
+    for path in write_outputs(out, figures, args.quick):
+        print(f"-> {path}", file=sys.stderr)
     return 0
 
 

@@ -81,11 +81,12 @@ def harness_overhead_ratio(quick: bool) -> dict:
             "harness_ms_per_tick_naive": per_tick * 1e3}
 
 
-def planner_figures(quick: bool) -> dict:
+def planner_figures(quick: bool, keep: dict | None = None) -> dict:
     """Hybrid replanning time per built-in (median, p95, max over replanning ticks), nodes
     expanded per second, and the real-time factor of whole episodes (simulated seconds per
     wall second, SUMO + perception + planning), after a warm-up run of the same episode that
-    pays the compiles."""
+    pays the compiles. ``keep``, if given, receives each measured episode's result under its
+    built-in name (the time budget reuses them)."""
     from occsim.episode.loop import run_episode
     from occsim.scenarios.loader import load_scenario
 
@@ -96,6 +97,8 @@ def planner_figures(quick: bool) -> dict:
         # closed-loop ones too, which a short run may never reach) is compiled before timing
         run_episode(load_scenario(name, overrides), PlannerKind.HYBRID)
         res = run_episode(load_scenario(name, overrides), PlannerKind.HYBRID)
+        if keep is not None:
+            keep[name] = res
         s, tr = res.summary, res.trace
         rp = tr[tr["replanned"]]
         out[f"replan_ms_median_{key}"] = s["replan_ms_median"]
@@ -106,18 +109,42 @@ def planner_figures(quick: bool) -> dict:
     return out
 
 
+def budget_scenarios(quick: bool) -> dict[str, str]:
+    """The built-ins of the per-tick budget (key -> name): the three of the planner figures in
+    a quick run, every built-in in a full one."""
+    from occsim.scenarios.catalogue import builtin_names
+
+    names = list(SCENARIOS.values()) if quick else sorted(builtin_names())
+    return {name: name for name in names}
+
+
+def horizon_scenarios(quick: bool) -> dict[str, str]:
+    """The built-ins of the horizon curve: the overtake in a quick run, all three families in a full one."""
+    return {"overtake": SCENARIOS["overtake"]} if quick else dict(SCENARIOS)
+
+
 def collect(quick: bool = False, progress: Callable[[str], None] = print) -> dict:
     from occsim.bench.batch import bench_batch
+    from occsim.bench.budget import run_budget
     from occsim.bench.hidden import bench as bench_hidden
+    from occsim.bench.memory import bench_memory
+    from occsim.bench.scaling import horizon_scaling, vehicle_scaling
     from occsim.bench.visibility import bench_visibility
 
     out: dict = dict(machine())
+    hybrid_runs: dict = {}
     sections: list[tuple[str, Callable[[], dict]]] = [
         ("visibility kernel", lambda: bench_visibility(quick)),
         ("hidden set", lambda: bench_hidden(quick)),
         ("plansafe", lambda: _plansafe(quick)),
-        ("planners", lambda: planner_figures(quick)),
+        ("planners", lambda: planner_figures(quick, keep=hybrid_runs)),
+        ("time budget", lambda: run_budget(budget_scenarios(quick), quick, bare_sumo_steps_per_s, hybrid_runs,
+                                                  progress)),
         ("harness overhead", lambda: harness_overhead_ratio(quick)),
+        ("scaling: vehicles", lambda: vehicle_scaling(duration_s=2.0 if quick else 10.0, progress=progress)),
+        ("scaling: horizon", lambda: horizon_scaling(horizon_scenarios(quick), duration_s=8.0 if quick else None,
+                                                     progress=progress)),
+        ("memory", lambda: bench_memory(quick)),
         ("batch scaling", lambda: bench_batch(quick)),
     ]
     for label, fn in sections:
@@ -140,6 +167,55 @@ def write_json(path: Path, figures: dict) -> None:
     from occsim.batch.outputs import atomic_write_bytes
 
     atomic_write_bytes(path, (json.dumps(figures, indent=2) + "\n").encode())
+
+
+def write_outputs(path: Path, figures: dict, quick: bool) -> list[Path]:
+    """The JSON at ``path``, beside it ``<stem>_budget.md`` (the per-tick budget and the
+    planners' times as Markdown tables) and ``<stem>_figures/`` (the scaling curves): the
+    files written."""
+    from occsim.batch.outputs import atomic_write_bytes
+
+    write_json(path, figures)
+    md = path.with_name(f"{path.stem}_budget.md")
+    atomic_write_bytes(md, (tables_markdown(figures, quick) + "\n").encode())
+    return [path, md, *write_figures(figures, path.with_name(f"{path.stem}_figures"))]
+
+
+def tables_markdown(figures: dict, quick: bool) -> str:
+    from occsim.bench.budget import budget_table, planner_table
+
+    keys = list(budget_scenarios(quick))
+    return ("Per-tick time budget of one hybrid episode [ms per tick]\n\n" + budget_table(figures, keys)
+            + "\n\nPlan time per tick [ms]\n\n" + planner_table(figures, keys))
+
+
+def write_figures(figures: dict, folder: Path) -> list[Path]:
+    """``scaling_vehicles.png`` and ``scaling_horizon.png`` from the JSON figures (each only if
+    its points are there), with the power law fitted through the points."""
+    from occsim.bench.scaling import HORIZONS, VEHICLE_COUNTS, loglog_fit
+    from occsim.reporting.bench_figures import draw_scaling
+
+    written = []
+    counts = [n for n in VEHICLE_COUNTS if f"harness_ms_per_tick_{n}_vehicles" in figures]
+    if len(counts) >= 2:
+        ms = [figures[f"harness_ms_per_tick_{n}_vehicles"] for n in counts]
+        fit = loglog_fit(counts, ms)
+        written.append(draw_scaling(folder / "scaling_vehicles.png", {"harness (no planning)": (counts, ms)},
+                                    {"harness (no planning)": (fit.slope, fit.intercept)},
+                                    "vehicles in the network", "harness wall time per tick [ms]",
+                                    "Harness cost against traffic (overtaking network)"))
+    series, fits = {}, {}
+    for key in SCENARIOS:
+        hs = [h for h in HORIZONS if f"replan_ms_median_{key}_h{h}" in figures]
+        ys = [figures[f"replan_ms_median_{key}_h{h}"] for h in hs]
+        if len(hs) >= 2 and all(y == y and y > 0 for y in ys):
+            series[key] = (hs, ys)
+            fit = loglog_fit(hs, ys)
+            fits[key] = (fit.slope, fit.intercept)
+    if series:
+        written.append(draw_scaling(folder / "scaling_horizon.png", series, fits, "horizon [lattice steps]",
+                                    "median hybrid replanning time [ms]", "Replanning time against the horizon"))
+    return written
 
 
 def format_table(figures: dict) -> str:

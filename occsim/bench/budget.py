@@ -12,6 +12,7 @@ over the ticks at which the planner decided.
 
 from __future__ import annotations
 
+import statistics
 from typing import Callable
 
 import numpy as np
@@ -105,6 +106,7 @@ def run_budget(scenarios: dict[str, str], quick: bool, bare_steps_per_s: Callabl
                 res = run_episode(load_scenario(name, overrides), planner)
             out.update(planner_time_figures(planner, key, res))
             if planner == PlannerKind.HYBRID.value:
-                bare = bare_steps_per_s(name, res.summary["sim_time_s"] or 1.0)
+                # a few ms of stepping: the median of three runs is steadier than one
+                bare = statistics.median(bare_steps_per_s(name, res.summary["sim_time_s"] or 1.0) for _ in range(3))
                 out.update(budget_figures(key, res, bare))
     return out

@@ -74,21 +74,47 @@ def _batch_child(runs: int, duration_s: float) -> dict:
             "peak_rss_mb_batch_2_workers_total": parent + sum(workers), "batch_runs_measured": runs}
 
 
-def _in_fresh_process(call: str) -> dict:
-    """Run ``call`` (an expression over this module) in a new interpreter and read the dict
-    it prints as JSON on its last line."""
+def _fresh_process(call: str, out, err) -> subprocess.Popen:
+    """A new interpreter running ``call`` (an expression over this module), which prints the
+    dict it returns as JSON on its last line; its output goes to the files ``out`` and
+    ``err`` (so that two running at once never block on a full pipe)."""
     code = f"import json, occsim.bench.memory as m; print(json.dumps(m.{call}))"
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
-    if done.returncode != 0:
-        tail = (done.stderr.strip().splitlines() or ["no output"])[-1]
+    return subprocess.Popen([sys.executable, "-c", code], stdout=out, stderr=err)
+
+
+def _read(proc: subprocess.Popen, out, err) -> dict:
+    proc.wait()
+    out.seek(0)
+    err.seek(0)
+    if proc.returncode != 0:
+        tail = (err.read().decode(errors="replace").strip().splitlines() or ["no output"])[-1]
         raise RuntimeError(f"memory benchmark process failed: {tail}")
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    return json.loads(out.read().decode().strip().splitlines()[-1])
+
+
+def _in_fresh_process(call: str) -> dict:
+    """``call``'s dict, computed in a new interpreter."""
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        return _read(_fresh_process(call, out, err), out, err)
 
 
 def bench_memory(quick: bool = False) -> dict:
-    """Peak memory of one hybrid episode and of a 2-worker batch, each in a fresh process."""
+    """Peak memory of one hybrid episode and of a 2-worker batch, each in a fresh process (the
+    two at once: a process's high-water mark is its own, and most of their time is start-up)."""
     duration = 8.0 if quick else 40.0
-    out = _in_fresh_process(f"_episode_child('overtake_complete', {duration})")
     runs, run_s = (2, 2.0) if quick else (8, 6.0)
-    out.update(_in_fresh_process(f"_batch_child({runs}, {run_s})"))
-    return out
+    files = [tempfile.TemporaryFile() for _ in range(4)]
+    procs = []
+    try:
+        procs.append(_fresh_process(f"_episode_child('overtake_complete', {duration})", *files[:2]))
+        procs.append(_fresh_process(f"_batch_child({runs}, {run_s})", *files[2:]))
+        result = _read(procs[0], *files[:2])
+        result.update(_read(procs[1], *files[2:]))
+        return result
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+        for f in files:
+            f.close()

@@ -142,5 +142,8 @@ def horizon_scaling(scenarios: dict[str, str], horizons=HORIZONS, duration_s: fl
             medians.append(s["replan_ms_median"])
             out[f"replan_ms_median_{key}_h{h}"] = s["replan_ms_median"]
             out[f"replan_ms_p95_{key}_h{h}"] = s["replan_ms_p95"]
-        out[f"replan_loglog_slope_horizon_{key}"] = loglog_fit(horizons, medians).slope
+        # an episode without a replan has no median: fit the horizons that have one
+        ok = [(h, m) for h, m in zip(horizons, medians) if np.isfinite(m) and m > 0]
+        out[f"replan_loglog_slope_horizon_{key}"] = (loglog_fit(*zip(*ok)).slope if len({h for h, _ in ok}) >= 2
+                                                      else float("nan"))
     return out

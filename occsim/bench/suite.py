@@ -1,7 +1,8 @@
 """``occsim bench``: the performance figures of docs/DESIGN.md §6.3, measured in one run on this machine.
 
-Each figure is a median (or ratio of medians) from one invocation; nothing here is asserted
-by unit tests. ``quick`` shrinks repetitions so the whole run stays under a minute.
+Each figure is a median, a mean per tick or a ratio from one invocation; no figure is
+asserted by unit tests. ``quick`` shrinks repetitions and episodes (about two minutes on a
+busy 2-core machine).
 """
 
 from __future__ import annotations
@@ -206,9 +207,12 @@ def write_figures(figures: dict, folder: Path) -> list[Path]:
                                     "Harness cost against traffic (overtaking network)"))
     series, fits = {}, {}
     for key in SCENARIOS:
-        hs = [h for h in HORIZONS if f"replan_ms_median_{key}_h{h}" in figures]
-        ys = [figures[f"replan_ms_median_{key}_h{h}"] for h in hs]
-        if len(hs) >= 2 and all(y == y and y > 0 for y in ys):
+        # horizons measured with a replan (a NaN median: no replan in the episode)
+        points = [(h, figures[f"replan_ms_median_{key}_h{h}"]) for h in HORIZONS
+                  if f"replan_ms_median_{key}_h{h}" in figures]
+        points = [(h, y) for h, y in points if y == y and y > 0]
+        hs, ys = [h for h, _ in points], [y for _, y in points]
+        if len(hs) >= 2:
             series[key] = (hs, ys)
             fit = loglog_fit(hs, ys)
             fits[key] = (fit.slope, fit.intercept)

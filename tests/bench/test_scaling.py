@@ -105,3 +105,19 @@ def test_horizon_scaling_overrides_the_lattice_horizon(monkeypatch):
     assert out["replan_ms_median_overtake_h15"] == pytest.approx(0.5 * 15 ** 1.5)
     assert out["replan_ms_p95_overtake_h20"] == pytest.approx(20 ** 1.5)
     assert out["replan_loglog_slope_horizon_overtake"] == pytest.approx(1.5)
+
+
+def test_horizon_fit_skips_a_horizon_without_replans(monkeypatch):
+    import occsim.episode.loop as loop
+
+    def fake_run(scenario, planner, **kw):
+        h = scenario.planner.horizon_steps
+        median = float("nan") if h == 10 else 2.0 * h
+        return EpisodeResult(summary={"replan_ms_median": median, "replan_ms_p95": median}, trace=None)
+
+    monkeypatch.setattr(loop, "run_episode", fake_run)
+    out = scaling.horizon_scaling({"summit": "summit"}, horizons=(6, 10, 15), progress=lambda msg: None)
+    assert math.isnan(out["replan_ms_median_summit_h10"])
+    assert out["replan_loglog_slope_horizon_summit"] == pytest.approx(1.0)
+    out = scaling.horizon_scaling({"summit": "summit"}, horizons=(6, 10), progress=lambda msg: None)
+    assert math.isnan(out["replan_loglog_slope_horizon_summit"])

@@ -37,7 +37,7 @@ def peak_rss_mb(pid: int | str = "self") -> float:
 
 def _touch(mib: int) -> dict:
     """Fill ``mib`` MiB and report the peak before and after: the probe that shows a fresh
-    process's ``ru_maxrss`` sees what it allocates (tests/bench/test_budget.py)."""
+    process's high-water mark sees what it allocates (tests/bench/test_budget.py)."""
     before = peak_rss_mb()
     buf = bytearray(b"\x01" * 4096) * (256 * mib)
     return {"before_mb": before, "peak_rss_mb": peak_rss_mb(), "filled": len(buf)}

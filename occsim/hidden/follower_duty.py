@@ -1,0 +1,66 @@
+"""The follower duty as a state predicate: when is a hidden vehicle behind the ego *bound*?
+
+docs/DESIGN.md §1.2 (duty history). A vehicle behind the ego in the ego's lane and direction,
+with the ego certainly present there, keeps the duty of a follower. The duty can bind it only
+from a moment at which it could still honour it: its front behind the ego's rear, and its
+stopping point, if it goes on accelerating for the reaction delay and then brakes at
+``d_max``, no farther than the ego's own stopping point at its hardest braking. From such a
+state that braking avoids the ego whatever the ego does, provided the ego can brake at least
+as hard as ``d_max`` (the proof is in §1.2; the simulation test is
+``tests/hidden/test_follower_duty.py``), so a vehicle that obeys the rule never touches the
+ego as long as the ego stays in the lane.
+
+Plain floats, no tracker state: the predicate that a duty history (a ``bound`` flag carried by
+the hidden set, §1.2) would be built on.
+"""
+
+from __future__ import annotations
+
+import math
+
+from occsim.odd import ODD
+
+
+def ego_stopping_point(rear: float, speed: float, ego_brake: float) -> float:
+    """Where the ego's rear comes to rest at its hardest braking ``ego_brake`` (``|a_lon_min|``,
+    a positive number [m/s^2]) from now [m of lane arc length]: the nearest place it can stop.
+
+    It never moves back, since the ego never brakes harder than that nor reverses: its rate is
+    ``v (1 + a / ego_brake) >= 0``."""
+    return rear + speed * speed / (2.0 * ego_brake)
+
+
+def follower_stopping_point(front: float, speed: float, odd: ODD, delay: float, v_cap: float) -> float:
+    """Where a follower's front comes to rest if it accelerates at ``a_max`` (to at most
+    ``v_cap``) for ``delay`` seconds and then brakes at ``d_max`` [m]."""
+    if speed >= v_cap:
+        run = speed * delay
+        u1 = speed
+    else:
+        t_cap = (v_cap - speed) / odd.a_max
+        if delay <= t_cap:
+            run = speed * delay + 0.5 * odd.a_max * delay * delay
+            u1 = speed + odd.a_max * delay
+        else:
+            run = speed * t_cap + 0.5 * odd.a_max * t_cap * t_cap + v_cap * (delay - t_cap)
+            u1 = v_cap
+    return front + run + u1 * u1 / (2.0 * odd.d_max)
+
+
+def duty_compliant(front: float, speed: float, ego_rear: float, ego_speed: float, odd: ODD,
+                   delay: float, v_cap: float, ego_brake: float) -> bool:
+    """Can a follower at (``front`` [m], ``speed`` [m/s]) still honour the duty towards an ego
+    with its rear at ``ego_rear`` [m] moving at ``ego_speed`` [m/s] on the same lane?
+
+    Its front must be behind the ego's rear and its stopping point (accelerating for ``delay``
+    [s] to at most ``v_cap`` [m/s], then braking at ``d_max``) no farther than the ego's
+    stopping point at ``ego_brake`` [m/s^2]. Never True when ``d_max > ego_brake``: a follower
+    braking harder than the ego can still close in on it mid-way (§1.2). A vehicle the ego has
+    just cut in ahead of is usually not compliant: that is the ego's fault, and it is not
+    bound."""
+    if not (math.isfinite(front) and math.isfinite(speed)) or speed < 0.0:
+        raise ValueError(f"follower state must be finite with speed >= 0, got ({front}, {speed})")
+    if front > ego_rear or odd.d_max > ego_brake:
+        return False
+    stop = follower_stopping_point(front, speed, odd, delay, v_cap)
+    return stop <= ego_stopping_point(ego_rear, ego_speed, ego_brake)

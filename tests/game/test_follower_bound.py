@@ -1,0 +1,89 @@
+"""The follower duty with a history (docs/DESIGN.md §1.2, duty history; issue 19's
+``summit_obstacle`` after the car is seen): what the danger test does today with a follower
+box behind a stopped ego on the blind summit, what it must keep doing for a box the ego has
+just cut in ahead of, and (strict xfail) what it should do for a box bound since an earlier
+tick."""
+
+import numpy as np
+import pytest
+
+from _game_fixtures import context, shadows
+from occsim.game.closed_loop import plan_safe
+from occsim.game.ego import EgoState
+from occsim.hidden.follower_duty import duty_compliant, follower_stopping_point
+from occsim.hidden.shadows import ShadowArrays
+
+S_EGO = 300.0           # footprint centre on E0_0 (lane arc length = route arc length there)
+REAR = S_EGO - 2.25     # the ego is 4.5 m long
+V_CAP = 30.0
+DELAY = 0.1
+STOPPED = EgoState(S_EGO, 0.0, 0.0, 0.0)
+
+
+def _box_behind(ctx, gap, v_hi):
+    """One shadow on the ego's lane whose fronts end ``gap`` behind the ego's rear."""
+    return shadows(ctx, [("E0_0", REAR - gap - 100.0, REAR - gap, v_hi, False)])
+
+
+def _largest_accepted_speed(ctx, gap):
+    lo, hi = 0.0, V_CAP          # plan_safe is monotone in the box's speed bound
+    assert plan_safe(STOPPED, _box_behind(ctx, gap, lo), None, ctx)
+    assert not plan_safe(STOPPED, _box_behind(ctx, gap, hi), None, ctx)
+    while hi - lo > 0.05:
+        mid = 0.5 * (lo + hi)
+        if plan_safe(STOPPED, _box_behind(ctx, gap, mid), None, ctx):
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+@pytest.mark.parametrize("gap", [5.0, 20.0, 40.0])
+def test_stopped_ego_accepts_only_boxes_that_stop_short_of_it_today(gap):
+    """Today the rule binds a box at the check time, from its foremost, fastest state: a box
+    ``gap`` behind the stopped ego is accepted up to the speed whose delayed stopping distance
+    is the gap less the occupancy tables' inflation (at most 0.5 m + a grid cell, §1.7), and
+    not above it. Even a box that the duty predicate calls compliant is rejected inside that
+    band, so pruning the hidden set to compliant states alone could not accept the stopped
+    ego of ``summit_obstacle``: its pruned set still holds followers that may come to rest
+    right behind the ego."""
+    ctx = context("summit")
+    v_test = _largest_accepted_speed(ctx, gap)
+    stop_test = follower_stopping_point(-gap, v_test, ctx.odd, DELAY, V_CAP)
+    # the fastest accepted box stops short of the rear (at 0) by a positive band within the
+    # inflation (0.2 m: what the 0.05 m/s search step moves a stopping point at 30 m/s)
+    band = -stop_test
+    assert 0.0 < band <= 0.5 + ctx.grid.ds + 0.2
+    # the predicate's own threshold is the exact stopping distance, above the test's
+    v_pred = max(v for v in np.arange(0.0, V_CAP, 0.01)
+                 if duty_compliant(-gap, v, 0.0, 0.0, ctx.odd, DELAY, V_CAP, 8.0))
+    assert v_pred > v_test
+
+
+def test_box_the_ego_just_cut_in_ahead_of_is_rejected():
+    """The ego has just come to rest 5 m ahead of a follower box at 10 m/s: the box is not
+    compliant (it needs 1.02 m of reaction run and 6.76 m of braking), so no duty history can
+    bind it, and the danger test must go on rejecting the stop."""
+    ctx = context("summit")
+    assert not duty_compliant(-5.0, 10.0, 0.0, 0.0, ctx.odd, DELAY, V_CAP, 8.0)
+    assert not plan_safe(STOPPED, _box_behind(ctx, 5.0, 10.0), None, ctx)
+    # at 5 m/s the same box can stop (2.34 m) and is accepted: the rejection is the speed's
+    assert plan_safe(STOPPED, _box_behind(ctx, 5.0, 5.0), None, ctx)
+
+
+@pytest.mark.xfail(strict=True, raises=TypeError,
+                   reason="issue 19: the hidden set carries no duty history yet (ShadowArrays has no "
+                          "`bound`); docs/DESIGN.md §1.2 describes what is to be built")
+def test_stopped_ego_accepts_a_box_bound_since_an_earlier_tick():
+    """``summit_obstacle`` after the car is seen: the ego stands 20 m ahead of the hidden part
+    behind the crest, whose speed bound is still the lane's 30 m/s. Every vehicle in it has
+    been the ego's follower since a tick at which it could still stop behind the ego's
+    stopping point (entrants at the lane start included), so, obeying the rule, none of them
+    touches the ego while the ego stays in the lane: the stop must be accepted. The same box
+    without the flag is rejected (above), so this test cannot pass by accident."""
+    ctx = context("summit")
+    plain = _box_behind(ctx, 20.0, V_CAP)
+    assert not plan_safe(STOPPED, plain, None, ctx)
+    bound = ShadowArrays(lane=plain.lane, lo=plain.lo, hi=plain.hi, v_hi=plain.v_hi,
+                         open_rear=np.array([True]), bound=np.array([True]))
+    assert plan_safe(STOPPED, bound, None, ctx)

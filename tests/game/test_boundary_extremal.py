@@ -194,7 +194,7 @@ def _extremal_runs(scene: str, seed: int, n: int, shifts=(0.0,)):
 
 # per scene: how much closer a real capture must be (the game's own slack there, measured) and
 # how many of the cases must show one that close
-@pytest.mark.parametrize("scene,seed,n,closer,min_tight", [("junction", 1, 25, 2.5, 7), ("overtake", 2, 25, 6.0, 7),
+@pytest.mark.parametrize("scene,seed,n,closer,min_tight", [("junction", 1, 25, 2.5, 7), ("overtake", 2, 25, 8.0, 7),
                                                            ("summit", 3, 25, 0.5, 9)])
 def test_extremal_pursuers_never_catch_what_plan_safe_accepts_at_its_boundary(scene, seed, n, closer, min_tight):
     """No extremal pursuer from the boundary catches a manoeuvre cleared for it, and the

@@ -196,8 +196,8 @@ class Harness:
 
     def _add_initial_traffic(self, ego_lane: str, ego_front: float) -> set[str]:
         """Insert the flows' vehicles already on the road at t = 0 (``traffic.initial_vehicles``,
-        seeded by the run's seed), clear of the ego along its whole route and of the scripted
-        and parked vehicles. Returns their ids."""
+        seeded by the run's seed), clear of the ego along its whole route and of the scripted,
+        parked and initial pursuer vehicles. Returns their ids."""
         sc = self.scenario
         if not sc.flows:
             return set()
@@ -213,9 +213,14 @@ class Harness:
             occupants.append(Occupant(first, v.pos_m - v.length_m, v.pos_m, v.speed_mps))
         for p in sc.parked:
             occupants.append(Occupant(p.lane, p.pos_m - p.length_m, p.pos_m, 0.0))
+        for p in sc.pursuers:
+            # a pursuer placed by the scenario at the start (one drawn from the hidden set later
+            # is placed clear of what is there then)
+            if p.spawn_time_s <= 0.0 and not p.spawns_in_hidden_set:
+                occupants.append(Occupant(p.lane, p.pos_m - p.length_m, p.pos_m, p.speed_mps))
         rng = np.random.default_rng([self.seed, 7])
         ids = set()
-        for b in initial_vehicles(sc.flows, self.net, rng, tuple(occupants)):
+        for b in initial_vehicles(sc.flows, self.net, rng, tuple(occupants), decel=max(sc.odd.d_obs, MIN_SUMO_DECEL)):
             rid = f"{b.id}_route"
             self.ls.route.add(rid, list(b.edges))
             lane = self.net.edge_lanes[b.edges[0]][b.lane_index]

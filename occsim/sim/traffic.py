@@ -58,10 +58,12 @@ class Occupant:
     speed_mps: float
 
 
-def safe_headway(v_follower: float, v_leader: float) -> float:
+def safe_headway(v_follower: float, v_leader: float, decel: float = PLACEMENT_DECEL) -> float:
     """Bumper gap [m] a vehicle at ``v_follower`` keeps behind one at ``v_leader`` when both are
-    placed: a time headway, what it needs to slow to the leader's speed, and a standstill gap."""
-    closing = max(v_follower ** 2 - v_leader ** 2, 0.0) / (2 * PLACEMENT_DECEL)
+    placed: a time headway, what it needs to slow to the leader's speed braking at ``decel``
+    (the background's own braking, the ODD's d_obs: a placement that needs harder braking would
+    start the run outside the ODD), and a standstill gap."""
+    closing = max(v_follower ** 2 - v_leader ** 2, 0.0) / (2 * decel)
     return v_follower * HEADWAY_S + closing + STANDSTILL_GAP_M
 
 
@@ -74,12 +76,13 @@ def flow_density(flow: FlowSpec) -> float:
 
 
 def initial_vehicles(flows: tuple[FlowSpec, ...], net: RoadNetwork, rng: np.random.Generator,
-                     occupants: tuple[Occupant, ...] = ()) -> list[InitialVehicle]:
+                     occupants: tuple[Occupant, ...] = (), decel: float = PLACEMENT_DECEL) -> list[InitialVehicle]:
     """Background vehicles spread over each flow's route at t = 0: on every lane of every edge
     of the route, a Poisson number (``flow_density`` times the lane's length) at uniform
     positions, each departing at the flow's speed along the rest of the route. A vehicle is
     dropped when it would stand closer than ``safe_headway`` to one placed before it or to an
-    occupant (the ego, scripted and parked vehicles) in the same lane, either way round."""
+    occupant (the ego, scripted and parked vehicles) in the same lane, either way round, when
+    braking at ``decel`` [m/s^2]."""
     placed: dict[str, list[Occupant]] = {}
     for o in occupants:
         placed.setdefault(o.lane, []).append(o)
@@ -95,10 +98,10 @@ def initial_vehicles(flows: tuple[FlowSpec, ...], net: RoadNetwork, rng: np.rand
                 n = int(rng.poisson(density * length / 1000.0))
                 # off the edge's start by a headway: a vehicle at the end of the edge before
                 # keeps its gap to the first one here
-                lo = BACKGROUND_LENGTH_M if j == 0 else min(BACKGROUND_LENGTH_M + safe_headway(v, v), length)
+                lo = BACKGROUND_LENGTH_M if j == 0 else min(BACKGROUND_LENGTH_M + safe_headway(v, v, decel), length)
                 for pos in np.sort(rng.uniform(lo, length, n)):
                     rear = float(pos) - BACKGROUND_LENGTH_M
-                    if any(_too_close(rear, float(pos), v, o) for o in placed.get(lane_id, ())):
+                    if any(_too_close(rear, float(pos), v, o, decel) for o in placed.get(lane_id, ())):
                         continue
                     vid = f"bg{i}_init{len(out)}"
                     out.append(InitialVehicle(vid, tuple(f.route[j:]), net.lane(lane_id).index, float(pos), v))
@@ -106,11 +109,11 @@ def initial_vehicles(flows: tuple[FlowSpec, ...], net: RoadNetwork, rng: np.rand
     return out
 
 
-def _too_close(rear: float, front: float, v: float, o: Occupant) -> bool:
+def _too_close(rear: float, front: float, v: float, o: Occupant, decel: float) -> bool:
     if front <= o.rear_m:
-        return o.rear_m - front < safe_headway(v, o.speed_mps)
+        return o.rear_m - front < safe_headway(v, o.speed_mps, decel)
     if rear >= o.front_m:
-        return rear - o.front_m < safe_headway(o.speed_mps, v)
+        return rear - o.front_m < safe_headway(o.speed_mps, v, decel)
     return True
 
 

@@ -55,6 +55,12 @@ def test_placed_vehicles_keep_clear_of_the_ego_both_ways():
                 assert c.pos_m - BACKGROUND_LENGTH_M - ego.front_m >= safe_headway(12.0, 20.0)
                 ahead += 1
     assert behind > 30 and ahead > 30
+    # where background vehicles brake at most d_obs = 0.5 (the overtaking built-ins), a faster
+    # one is placed only where it can slow to the ego's speed that gently
+    for seed in range(30):
+        for c in initial_vehicles((flow,), net, np.random.default_rng(seed), (ego,), decel=0.5):
+            if c.pos_m <= ego.rear_m:
+                assert ego.rear_m - c.pos_m >= (20.0 ** 2 - 12.0 ** 2) / (2 * 0.5)
 
 
 def test_the_traffic_is_in_sumo_at_the_first_snapshot_in_the_ego_s_lane_too():

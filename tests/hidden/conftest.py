@@ -4,9 +4,11 @@
   by path), the slow, obviously-correct twin of the numba ``step_kernel``. It looks the speed
   bound up in ``occsim.hidden.speed_bound`` at call time, so a test can mutate it.
 * ``random_world``: random lane graphs (short junction-like lanes, merges, splits, lanes whose
-  neighbours lie outside the graph) with random occlusion histories.
-* ``soundness``: a vectorised fleet of admissible hidden vehicles driven through a history,
-  checked against a tracker at every tick.
+  neighbours lie outside the graph) with random occlusion histories
+  (``occsim.hidden.random_worlds``).
+* ``soundness``: the soundness check (``occsim.hidden.soundness.check_world``: a vectorised
+  fleet of admissible hidden vehicles driven through a history, checked against a tracker at
+  every tick), with the production tracker and the reference as trackers.
 """
 
 from __future__ import annotations
@@ -19,11 +21,10 @@ import pytest
 
 from occsim.hidden import kernels as K
 from occsim.hidden import speed_bound as sb
-from occsim.hidden.hidden_set import HiddenModel, HiddenSet, VisibleIntervals
-from occsim.road.lane_graph import LaneGraph
+from occsim.hidden.hidden_set import HiddenModel, VisibleIntervals
+from occsim.hidden.random_worlds import gap_world, random_graph, random_history, ring_graph, spec_graph
+from occsim.hidden.soundness import Tracker, check_world, kernel_tracker
 from occsim.odd import ODD
-from occsim.road.lanes import Lane, RoadNetwork
-from occsim.road.polyline import Polyline
 
 # ----------------------------------------------------------------------------- reference
 
@@ -174,120 +175,7 @@ def reference():
     return ReferenceTracker
 
 
-# ----------------------------------------------------------------------------- random worlds
-
-
-def straight_lane(lid, x0, y, length, limit, succ, pred, internal) -> Lane:
-    return Lane(id=lid, edge_id=lid, index=0, centre=Polyline.from_points(np.array([[x0, y], [x0 + length, y]])),
-                width=3.2, speed_limit=limit, successors=tuple(succ), predecessors=tuple(pred), is_internal=internal)
-
-
-def random_graph(rng) -> LaneGraph:
-    """Layers of lanes, long roads alternating with short junction lanes, each lane feeding a
-    random non-empty subset of the next layer; one lane of the first and last layers is left
-    out of the graph so that some lanes have neighbours outside it."""
-    n_layers = int(rng.integers(3, 6))
-    layers = [[f"L{i}_{k}" for k in range(int(rng.integers(1, 4)))] for i in range(n_layers)]
-    succ = {lid: [] for layer in layers for lid in layer}
-    pred = {lid: [] for lid in succ}
-    for a, b in zip(layers, layers[1:]):
-        for lid in a:
-            for t in rng.choice(b, size=int(rng.integers(1, len(b) + 1)), replace=False):
-                succ[lid].append(str(t))
-                pred[str(t)].append(lid)
-        for t in b:
-            if not pred[t]:
-                src = str(rng.choice(a))
-                succ[src].append(t)
-                pred[t].append(src)
-    lanes, x = {}, 0.0
-    for i, layer in enumerate(layers):
-        internal = i % 2 == 1
-        for k, lid in enumerate(layer):
-            length = float(rng.uniform(1.5, 8.0) if internal else rng.uniform(15.0, 70.0))
-            lanes[lid] = straight_lane(lid, x, 5.0 * k, length, float(rng.choice([8.0, 12.0, 15.0])),
-                                       succ[lid], pred[lid], internal)
-        x += 80.0
-    net = RoadNetwork(lanes=lanes, junction_shapes={}, edge_lanes={lid: (lid,) for lid in lanes})
-    keep = [lid for lid in lanes]
-    for layer in (layers[0], layers[-1]):
-        if len(layer) > 1 and rng.random() < 0.7:
-            keep.remove(str(rng.choice(layer)))
-    return LaneGraph.from_lanes(net, keep)
-
-
-def spec_graph(spec: dict, keep=None, limit: float = 12.0) -> LaneGraph:
-    """A graph of straight lanes from ``{id: (length, successors, predecessors)}``; lanes
-    whose id starts with ":" are junction-internal. ``keep``: the lanes of interest (all)."""
-    lanes = {lid: straight_lane(lid, 50.0 * k, 0.0, length, limit, succ, pred, lid.startswith(":"))
-             for k, (lid, (length, succ, pred)) in enumerate(spec.items())}
-    net = RoadNetwork(lanes=lanes, junction_shapes={}, edge_lanes={lid: (lid,) for lid in lanes})
-    return LaneGraph.from_lanes(net, list(keep or lanes))
-
-
-def ring_graph() -> LaneGraph:
-    """A loop of three lanes (a roundabout-like cycle) fed by a source lane and left through
-    a sink lane: the relaxation over chains and the overflow search must cope with cycles."""
-    return spec_graph({"in": (40.0, ["r0"], []), "r0": (20.0, [":r1"], ["in", "r2"]),
-                       ":r1": (5.0, ["r2", "out"], ["r0"]), "r2": (30.0, ["r0"], [":r1"]),
-                       "out": (40.0, [], [":r1"])})
-
-
-def gap_world(gap: float = 25.0, n_ticks: int = 60, limit: float = 15.0):
-    """One 300 m lane seen everywhere but a ``gap`` [m] after 100 m (a parked truck's shadow),
-    every tick: (graph, history)."""
-    ln = straight_lane("A", 0.0, 0.0, 300.0, limit, [], [], False)
-    net = RoadNetwork(lanes={"A": ln}, junction_shapes={}, edge_lanes={"A": ("A",)})
-    g = LaneGraph.from_lanes(net, ["A"])
-    vis = VisibleIntervals.from_mapping(g, {"A": np.array([[0.0, 100.0], [100.0 + gap, 300.0]])})
-    return g, [vis] * n_ticks
-
-
-def random_history(rng, graph: LaneGraph, n_ticks: int, kind: str) -> list[VisibleIntervals]:
-    """Per tick, visible intervals on every lane. ``chaos``: fresh random intervals each tick;
-    ``drift``: intervals (some single points) that wander, grow, shrink and respawn, with
-    blind ticks; ``mask``: runs of visible samples every 0.5 m from a moving random field."""
-    Kl = len(graph)
-    out = []
-    if kind == "drift":
-        m = 3
-        c = rng.uniform(0, 1, (Kl, m)) * graph.length[:, None]
-        w = rng.choice([0.0, 1.0, 4.0, 10.0], (Kl, m)) * rng.uniform(0.5, 1.5, (Kl, m))
-        bias = rng.normal(0, 2.0, (Kl, m))
-    for _ in range(n_ticks):
-        if kind == "chaos":
-            n = rng.poisson(1.5, Kl)
-            lanes = np.repeat(np.arange(Kl), n)
-            cc = rng.uniform(-5, graph.length[lanes] + 5)
-            ww = rng.choice([0.0, 0.5, 3.0, 12.0], len(lanes)) * rng.random(len(lanes))
-            iv = {graph.lane_ids[j]: np.column_stack([cc[lanes == j] - ww[lanes == j], cc[lanes == j] + ww[lanes == j]])
-                  for j in range(Kl)}
-            out.append(VisibleIntervals.from_mapping(graph, iv))
-        elif kind == "drift":
-            c += bias * 0.2 + rng.normal(0, 0.7, c.shape)
-            w = np.clip(w + rng.normal(0, 0.3, w.shape), 0, 15) * (w > 0)
-            re = rng.random(c.shape) < 0.02
-            c[re] = (rng.random(c.shape) * graph.length[:, None])[re]
-            if rng.random() < 0.15:
-                out.append(VisibleIntervals.nothing(graph))
-                continue
-            iv = {graph.lane_ids[j]: np.column_stack([c[j] - w[j], c[j] + w[j]]) for j in range(Kl)}
-            out.append(VisibleIntervals.from_mapping(graph, iv))
-        else:
-            lane, s = [], []
-            for j in range(Kl):
-                sj = np.arange(0.0, graph.length[j] + 1e-9, 0.5)
-                lane.append(np.full(len(sj), j))
-                s.append(sj)
-            lane, s = np.concatenate(lane), np.concatenate(s)
-            if not out:
-                phase = rng.uniform(0, 2 * np.pi, (Kl, 3))
-                freq = rng.uniform(0.02, 0.3, (Kl, 3))
-                speed = rng.normal(0, 0.4, (Kl, 3))
-            phase += speed
-            field = np.sum(np.sin(freq[lane] * s[:, None] + phase[lane]), axis=1)
-            out.append(VisibleIntervals.from_mask(lane, s, field > 0.8, Kl))
-    return out
+# ----------------------------------------------------------------------------- random worlds and the check
 
 
 @pytest.fixture
@@ -296,188 +184,8 @@ def random_world():
                            history=random_history)
 
 
-# ----------------------------------------------------------------------------- the fleet
-
-
-class Fleet:
-    """N admissible hidden vehicles: each follows a random lane path (successors at lane
-    ends, the outside of the graph beyond sources and sinks), length >= l_min, speed in
-    [0, the lowest cap on its path], piecewise-constant acceleration in [-d_max, a_max]
-    switched four times per tick, integrated exactly (clipped at 0 and the cap)."""
-
-    def __init__(self, rng, model: HiddenModel, S0: np.ndarray, n: int, duration: float):
-        g, odd = model.graph, model.odd
-        self.rng, self.odd, self.model = rng, odd, model
-        n_in = int(0.85 * n)
-        self.L = np.where(rng.random(n) < 0.3, odd.l_min, rng.uniform(odd.l_min, odd.l_min + 12.0, n))
-        # inside vehicles: fronts in initial shadows (biased to fit, some hugging the rear edge)
-        lens = S0[K.HI] - S0[K.LO]
-        k = rng.choice(S0.shape[1], n_in, p=(lens + 1.0) / np.sum(lens + 1.0))
-        lo, hi, L = S0[K.LO, k], S0[K.HI, k], self.L[:n_in]
-        u = rng.random(n_in)
-        x_fit = np.where(hi - lo > L, lo + L + u * np.maximum(hi - lo - L, 0), lo + u * (hi - lo))
-        x_hug = lo + L + rng.uniform(0, 0.3, n_in)
-        x0 = np.where(rng.random(n_in) < 0.2, x_hug, np.where(rng.random(n_in) < 0.8, x_fit, lo + u * (hi - lo)))
-        lane0 = S0[K.LANE, k].astype(int)
-        # entering vehicles: waiting outside a source lane
-        srcs = np.flatnonzero(g.is_source)
-        lane1 = rng.choice(srcs, n - n_in)
-        x1 = -rng.uniform(0.0, model.cap.max() * duration, n - n_in)
-        lane0, x0 = np.concatenate([lane0, lane1]), np.concatenate([x0, x1])
-        entering = np.arange(n) >= n_in
-        self._build_paths(lane0, entering, duration)
-        self.x = x0
-        self.cap = np.min(np.where(self.lanes >= 0, model.cap[np.maximum(self.lanes, 0)], np.inf), axis=1)
-        r = rng.random(n)
-        self.v = np.where(r < 0.3, 0.0, np.where(r < 0.5, self.cap, rng.random(n) * self.cap))
-        self.mode = rng.choice(4, n, p=[0.4, 0.2, 0.3, 0.1])  # random, full throttle, stop-go, brake-go
-        self.v[self.mode == 2] = 0.0
-        self.t_go = rng.uniform(0, duration, n)
-        self.acc = np.zeros(n)
-        self.t = 0.0
-
-    def _walk(self, start_lane, start_off, need, forward):
-        """Slots of lane paths from ``start_lane`` forward (or backward) until ``need``."""
-        g, rng = self.model.graph, self.rng
-        nbrs = g.successors if forward else g.predecessors
-        open_end = self.model.sink if forward else g.is_source
-        off, flat = csr(nbrs)
-        cnt = np.diff(off)
-        cur, edge = start_lane.copy(), start_off.copy()
-        active = (edge < need) if forward else (edge > need)
-        slots = []
-        while active.any():
-            c = cnt[cur]
-            out = open_end[cur] & ((c == 0) | (rng.random(len(cur)) * (c + 1) < 1))
-            pick = flat[np.minimum(off[cur] + (rng.random(len(cur)) * np.maximum(c, 1)).astype(int), len(flat) - 1)] \
-                if len(flat) else np.zeros(len(cur), int)
-            nxt = np.where(out, -1, pick)
-            ln = np.where(nxt >= 0, g.length[np.maximum(nxt, 0)], np.inf)
-            a, b = (edge, edge + ln) if forward else (edge - ln, edge)
-            slots.append((np.where(active, nxt, -2), a, b))
-            edge = np.where(active, b if forward else a, edge)
-            active &= (nxt >= 0) & ((edge < need) if forward else (edge > need))
-            cur = np.where(active, nxt, cur)
-        return slots
-
-    def _build_paths(self, lane0, entering, duration):
-        g = self.model.graph
-        n = len(lane0)
-        length0 = g.length[lane0]
-        fwd = self._walk(lane0, length0, length0 + self.model.cap.max() * duration + 1.0, True)
-        back = self._walk(lane0, np.zeros(n), np.where(entering, 1.0, -self.L - 20.0), False)
-        back = [(np.where(entering, -2, l), a, b) for l, a, b in back]
-        back.append((np.where(entering, -1, -2), np.full(n, -np.inf), np.zeros(n)))
-        slots = back[::-1] + [(lane0, np.zeros(n), length0)] + fwd
-        self.lanes = np.stack([s[0] for s in slots], axis=1)
-        self.start = np.stack([s[1] for s in slots], axis=1)
-        self.end = np.stack([s[2] for s in slots], axis=1)
-        self.start[self.lanes == -2] = np.inf  # unused slots never hold the front
-        self.end[self.lanes == -2] = np.inf
-
-    def advance(self, dt: float, substeps: int = 4):
-        a_max, d_max, rng = self.odd.a_max, self.odd.d_max, self.rng
-        h = dt / substeps
-        n = len(self.x)
-        throttle, scripted = self.mode == 1, self.mode >= 2
-        for _ in range(substeps):
-            # a third of the vehicles switch: to full throttle, full brake, coasting or anything between
-            u, w = rng.random(n), rng.random(n)
-            new = np.where(w < 0.15, a_max, np.where(w < 0.3, -d_max, np.where(w < 0.4, 0.0,
-                                                                               -d_max + (w - 0.4) / 0.6 * (a_max + d_max))))
-            acc = np.where(u < 0.3, new, self.acc)
-            acc = np.where(throttle, a_max, acc)
-            acc = np.where(scripted, np.where(self.t >= self.t_go, a_max, -d_max), acc)
-            self.acc = acc
-            v = self.v
-            with np.errstate(divide="ignore", invalid="ignore"):
-                tc = np.where(acc > 0, (self.cap - v) / acc, np.where(acc < 0, v / -acc, np.inf))
-            tc = np.clip(tc, 0.0, h)
-            v_end = np.where(tc < h, np.where(acc > 0, self.cap, 0.0), v + acc * h)
-            self.x = self.x + v * tc + 0.5 * acc * tc * tc + v_end * (h - tc)
-            self.v = np.clip(v_end, 0.0, self.cap)
-            self.t += h
-
-    def parts(self):
-        """Body parts on graph lanes: (vehicle, lane, u, w, holds_front) in lane coordinates."""
-        x = self.x[:, None]
-        f = np.argmax((self.start < x) & (x <= self.end), axis=1)  # slot of the front
-        q_max = int(np.max(self.L) / np.min(self.model.graph.length)) + 2
-        rows, cols, fr = [], [], []
-        for q in range(min(q_max, self.lanes.shape[1])):
-            ok = f - q >= 0
-            rows.append(np.flatnonzero(ok))
-            cols.append((f - q)[ok])
-            fr.append(np.full(int(ok.sum()), q == 0))
-        r, c, front = np.concatenate(rows), np.concatenate(cols), np.concatenate(fr)
-        on = self.lanes[r, c] >= 0
-        r, c, front = r[on], c[on], front[on]
-        lane, st, en = self.lanes[r, c], self.start[r, c], self.end[r, c]
-        lo, hi = np.maximum(self.x[r] - self.L[r], st), np.minimum(self.x[r], en)
-        keep = hi >= lo
-        return r[keep], lane[keep], (lo - st)[keep], (hi - st)[keep], front[keep]
-
-
-def csr(lists):
-    off = np.zeros(len(lists) + 1, dtype=np.int64)
-    off[1:] = np.cumsum([len(x) for x in lists])
-    return off, np.array([j for x in lists for j in x], dtype=np.int64)
-
-
-def run_soundness(model: HiddenModel, history, dt, n, seed, init, step, tol=1e-7) -> dict:
-    """Drive ``n`` vehicles through ``history`` against a tracker given as ``init(vis, t) ->
-    state`` and ``step(state, now, dt, vis) -> state``. A vehicle is *hidden* while no visible
-    point has been inside its body; every hidden vehicle must have each body part inside a
-    shadow of its lane and its speed at most the ``v_hi`` of the shadow holding its front."""
-    rng = np.random.default_rng(seed)
-    S = init(history[0], 0.0)
-    fleet = Fleet(rng, model, S, n, dt * (len(history) - 1))
-    G = np.concatenate([[0.0], np.cumsum(model.graph.length + 10.0)])
-    seen = np.zeros(n, bool)
-    bad = np.zeros(n, bool)
-    checked = np.zeros(n, bool)
-    n_checks = 0
-    for k, vis in enumerate(history):
-        if k:
-            fleet.advance(dt)
-            S = step(S, k * dt, dt, vis)
-        r, lane, u, w, front = fleet.parts()
-        owner = np.repeat(np.arange(len(model.graph)), np.diff(vis.off))
-        on_lane = (vis.hi >= 0) & (vis.lo <= model.graph.length[owner])  # only lane points count
-        owner = owner[on_lane]
-        vlo = np.maximum(vis.lo[on_lane], 0.0) + G[owner]
-        vhi = np.minimum(vis.hi[on_lane], model.graph.length[owner]) + G[owner]
-        if len(vlo):
-            i = np.searchsorted(vhi, u + G[lane], side="left")
-            hit = (i < len(vlo)) & (vlo[np.minimum(i, len(vlo) - 1)] <= w + G[lane])
-            seen[r[hit]] = True
-        live = ~seen[r] & (w > u)
-        r, lane, u, w, front = r[live], lane[live], u[live], w[live], front[live]
-        slo, shi = S[K.LO] + G[S[K.LANE].astype(int)], S[K.HI] + G[S[K.LANE].astype(int)]
-        if len(shi):
-            j = np.minimum(np.searchsorted(shi, w + G[lane] - tol, side="left"), len(shi) - 1)
-            inside = (S[K.LANE, j] == lane) & (slo[j] <= u + G[lane] + tol) & (shi[j] >= w + G[lane] - tol)
-            fast = front & (fleet.v[r] > S[K.VHI, j] + tol)
-        else:
-            inside, fast = np.zeros(len(r), bool), np.zeros(len(r), bool)
-        bad[r[~inside | fast]] = True
-        checked[r] = True
-        n_checks += len(r)
-    return {"vehicles": int(checked.sum()), "escapes": int(bad.sum()), "checks": n_checks,
-            "never_seen": int((checked & ~seen).sum())}
-
-
-def kernel_tracker(model: HiddenModel):
-    """(init, step) of the production HiddenSet on a model."""
-    def init(vis, t):
-        return HiddenSet.initial(model.graph, vis, t, model.odd).state
-
-    def step(S, now, dt, vis):
-        return HiddenSet(model, now - dt, S).step(dt, vis).state
-    return init, step
-
-
-def reference_tracker(model: HiddenModel):
+def reference_tracker(model: HiddenModel) -> Tracker:
+    """(init, step) of the plain-Python ``ReferenceTracker`` on a model."""
     ref = ReferenceTracker(model)
     box = {}
 
@@ -488,10 +196,10 @@ def reference_tracker(model: HiddenModel):
     def step(S, now, dt, vis):
         box["s"] = ref.step(box["s"], now, dt, vis)
         return ref.to_state(box["s"])
-    return init, step
+    return Tracker(init, step)
 
 
 @pytest.fixture
 def soundness():
-    return SimpleNamespace(run=run_soundness, kernel=kernel_tracker, reference=reference_tracker,
+    return SimpleNamespace(check=check_world, kernel=kernel_tracker, reference=reference_tracker,
                            odd=ODD(), model=HiddenModel.of)

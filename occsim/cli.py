@@ -192,6 +192,64 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _whole_number(text: str, flag: str) -> int:
+    """A count given as ``1000000`` or ``1e6``: a whole number, else the one-line error."""
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or value != int(value):
+        raise OccsimInputError(f"{flag} must be a whole number, got {text!r}")
+    return int(value)
+
+
+def _cmd_soundness(args: argparse.Namespace) -> int:
+    import json
+    import time
+
+    from occsim.batch.outputs import atomic_write_bytes
+    from occsim.bench.hidden_soundness import format_table, run
+
+    n = _whole_number(args.trajectories, "--trajectories")
+    if n < 1:
+        raise OccsimInputError(f"--trajectories must be >= 1, got {args.trajectories}")
+    if args.seed < 0:
+        raise OccsimInputError(f"--seed must be >= 0, got {args.seed}")
+    if args.workers < 1:
+        raise OccsimInputError(f"--workers must be >= 1, got {args.workers}")
+    out = Path(args.json) if args.json else Path("results") / "hidden_soundness.json"
+    if out.is_dir():
+        raise OccsimInputError(f"--json: {out} is a folder; name the JSON file to write")
+    last = {"at": 0.0, "done": False}
+
+    def progress(checked: int, target: int, escapes: int, elapsed: float) -> None:
+        now = time.monotonic()
+        if now - last["at"] >= 5.0 or (checked >= target and not last["done"]):
+            last["at"], last["done"] = now, checked >= target
+            print(f"soundness: {checked:,} / {target:,} hidden trajectories checked, {escapes} escapes, "
+                  f"{elapsed:.0f} s", file=sys.stderr)
+
+    result = run(n, seed=args.seed, workers=args.workers, progress=None if args.no_progress else progress)
+    print(format_table(result))
+    made = [d for d in (out.parent, *out.parent.parents) if not d.exists()]
+    try:
+        atomic_write_bytes(out, (json.dumps(result.as_dict(), indent=2) + "\n").encode())
+    except OccsimInputError:
+        for d in made:  # deepest first: the folders made for the file go with it
+            with contextlib.suppress(OSError):
+                d.rmdir()
+        raise
+    print(f"-> {out}", file=sys.stderr)
+    escapes = result.total.escapes
+    if escapes:
+        print(f"occsim: {escapes} hidden vehicles escaped the hidden set", file=sys.stderr)
+    return 1 if escapes else 0
+
+
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from occsim.campaign.campaign import CAMPAIGN_TOML, DEFAULT_OUT, report_lines, run_with_search, \
         safe_planner_collided
@@ -272,6 +330,16 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("--quick", action="store_true", help="a reduced run (under a minute)")
     be.add_argument("--json", help="output file (default results/bench.json, or bench_quick.json with --quick)")
     be.set_defaults(func=_cmd_bench)
+
+    so = sub.add_parser("soundness", help="hidden-set soundness at scale: random admissible trajectories over "
+                                          "random worlds and the built-in scenes; printed and written as JSON")
+    so.add_argument("--trajectories", default="1000000", metavar="N",
+                    help="hidden trajectories to check, at least (default 1000000; 1e6 works too)")
+    so.add_argument("--seed", type=int, default=0, help="seed of the worlds and fleets (default 0)")
+    so.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    so.add_argument("--json", help="output file (default results/hidden_soundness.json)")
+    so.add_argument("--no-progress", action="store_true", help="no progress lines")
+    so.set_defaults(func=_cmd_soundness)
 
     pp = sub.add_parser("paper", help="reproduce the paper's scenarios into results/paper/")
     _add_runner_options(pp)

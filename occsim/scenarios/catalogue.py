@@ -56,6 +56,18 @@ def builtin_network(name: str) -> tuple[Path, tuple[Path, ...]]:
 
 def read_sumocfg(cfg: Path) -> tuple[Path, tuple[Path, ...]]:
     """(net file, additional files) named by a .sumocfg, resolved relative to it."""
+    net, additional, _ = read_sumocfg_files(cfg)
+    return net, additional
+
+
+def sumocfg_route_files(cfg: Path) -> tuple[Path, ...]:
+    """The route files a .sumocfg names (its own traffic), resolved relative to it."""
+    return read_sumocfg_files(cfg)[2]
+
+
+def read_sumocfg_files(cfg: Path) -> tuple[Path, tuple[Path, ...], tuple[Path, ...]]:
+    """(net file, additional files, route files) named by a .sumocfg, resolved relative to it;
+    every one must exist."""
     try:
         root = ET.parse(cfg).getroot()
     except (ET.ParseError, OSError) as exc:
@@ -69,7 +81,7 @@ def read_sumocfg(cfg: Path) -> tuple[Path, tuple[Path, ...]]:
     nets = values("net-file")
     if not nets:
         raise OccsimInputError(f"{cfg} names no net-file")
-    for p in nets + values("additional-files"):
+    for p in nets + values("additional-files") + values("route-files"):
         if not p.exists():
             raise OccsimInputError(f"file named in {cfg.name} not found: {p}")
-    return nets[0], tuple(values("additional-files"))
+    return nets[0], tuple(values("additional-files")), tuple(values("route-files"))

@@ -169,6 +169,15 @@ def _network_files(network: str, base: Path) -> tuple[Path, tuple[NamedFile, ...
     return path, ()
 
 
+def _sumocfg_routes(network: str, base: Path) -> tuple[Path, ...]:
+    """The route files of the network's .sumocfg (none for a built-in name or a .net.xml)."""
+    if network in catalogue.builtin_networks():
+        return ()
+    path = Path(network)
+    path = path if path.is_absolute() else (base / path).resolve()
+    return catalogue.sumocfg_route_files(path) if path.suffix == ".sumocfg" else ()
+
+
 def _files(items: list, base: Path, key: str) -> tuple[Path, ...]:
     out = []
     for item in items:
@@ -208,7 +217,8 @@ def build_scenario(raw: dict, source: Path, default_name: str) -> Scenario:
     return Scenario(
         name=str(raw.get("name", default_name)), variant=str(raw.get("variant", "")),
         net_file=net_file, additional_files=additional,
-        route_files=_files(raw.get("route_files", []), base, "route_files"),
+        # the .sumocfg's own route files run as background traffic, before the scenario's
+        route_files=_sumocfg_routes(raw["network"], base) + _files(raw.get("route_files", []), base, "route_files"),
         duration_s=float(raw.get("duration_s", 30.0)), ego=ego,
         sensor=SensorSpec(**{k: float(v) for k, v in raw.get("sensor", {}).items()}),
         odd=odd, planner=PlannerSpec(**planner_raw),

@@ -264,3 +264,27 @@ def test_a_network_of_another_kind_and_broken_extends_chains(tmp_path):
     assert _one_line(str(a)).startswith("extends chain too deep at ")
     a.write_text("extends = 3\n")
     assert _one_line(str(a)) == f"extends must be a scenario name or path in {a}"
+
+
+def test_a_sumocfg_s_route_files_run_as_background_traffic(tmp_path):
+    """A .sumocfg's route-files are the scenario's own traffic: loaded (before the scenario's
+    own route_files), checked to exist, and their vehicles drive in SUMO."""
+    from occsim.episode.loop import run_episode
+    from occsim.planning.base import PlannerKind
+    from occsim.scenarios.catalogue import networks_dir
+
+    net = networks_dir() / "t_junction" / "t_junction.net.xml"
+    (tmp_path / "cars.rou.xml").write_text(
+        '<routes><route id="r" edges="W2J J2E"/>'
+        '<vehicle id="cfg_car" route="r" depart="0" departPos="10" departSpeed="8"/></routes>')
+    cfg = tmp_path / "mine.sumocfg"
+    cfg.write_text(f'<configuration><input><net-file value="{net}"/>'
+                   '<route-files value="cars.rou.xml"/></input></configuration>')
+    sc = load_scenario(_user_scenario(tmp_path, str(cfg)))
+    assert sc.route_files == ((tmp_path / "cars.rou.xml").resolve(),)
+    scene = run_episode(sc, PlannerKind("naive"), record_scene=True).scene
+    car = scene[scene["id"] == "cfg_car"]
+    assert len(car) > 20 and car["x"].iloc[-1] > car["x"].iloc[0] + 10.0  # it drove east
+    (tmp_path / "cars.rou.xml").unlink()
+    assert _one_line(_user_scenario(tmp_path, str(cfg))) == \
+        f"file named in mine.sumocfg not found: {(tmp_path / 'cars.rou.xml').resolve()}"

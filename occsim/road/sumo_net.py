@@ -57,7 +57,8 @@ def load_network(net_file: str | Path) -> RoadNetwork:
             opp = (neigh if isinstance(neigh, str) else neigh.getID()) if neigh else None
             lanes[lid] = Lane(
                 id=lid, edge_id=edge.getID(), index=idx,
-                centre=Polyline.from_points(shape), width=float(ln.getWidth()),
+                centre=_centre(net, shape, float(ln.getLength()), pred.get(lid, []), succ.get(lid, [])),
+                width=float(ln.getWidth()),
                 speed_limit=float(ln.getSpeed()),
                 successors=tuple(dict.fromkeys(succ.get(lid, []))),
                 predecessors=tuple(dict.fromkeys(pred.get(lid, []))),
@@ -71,3 +72,30 @@ def load_network(net_file: str | Path) -> RoadNetwork:
         if shape and len(shape) >= 3:
             junctions[node.getID()] = np.asarray(shape, dtype=float)[:, :2]
     return RoadNetwork(lanes=lanes, junction_shapes=junctions, edge_lanes=edge_lanes)
+
+
+def _centre(net, shape: np.ndarray, length: float, preds: list[str], succs: list[str]) -> Polyline:
+    """The lane's centreline; a shape SUMO accepts with all its points equal (a zero-length
+    internal lane: real networks have them) becomes a straight piece of the lane's own length
+    (at least 1 cm) from that point, along the end of a lane leading into it or else the start
+    of one leaving it (along +x with neither)."""
+    try:
+        return Polyline.from_points(shape)
+    except ValueError:
+        if len(shape) == 0:
+            raise
+    heading = None
+    for lid, end in [(q, True) for q in preds] + [(q, False) for q in succs]:
+        try:
+            other = Polyline.from_points(np.asarray(net.getLane(lid).getShape3D(), dtype=float))
+        except (KeyError, ValueError):
+            continue
+        heading = float(other.heading(other.length if end else 0.0))
+        break
+    heading = 0.0 if heading is None else heading
+    p = shape[0]
+    step = max(length, 0.01)
+    q = p.copy()
+    q[0] += step * np.cos(heading)
+    q[1] += step * np.sin(heading)
+    return Polyline.from_points(np.stack([p, q]))

@@ -99,7 +99,8 @@ def lanes_of_interest(net: RoadNetwork, route: Route, *, corridor_halfwidth: flo
     if corridor_halfwidth is None:
         corridor_halfwidth = 1.6 * max(net.lane(l).width for l in route.lane_ids)
     corridor = LineString(route.path.xy).buffer(corridor_halfwidth, cap_style="flat")
-    core = [lid for lid, ln in net.lanes.items() if LineString(ln.centre.xy).intersects(corridor)]
+    # hidden vehicles are cars: lanes that forbid them (sidewalks, bike lanes) carry none
+    core = [lid for lid, ln in net.lanes.items() if ln.allows_cars and LineString(ln.centre.xy).intersects(corridor)]
     chosen = dict.fromkeys(core)
     # upstream: breadth-first over predecessors, accumulating distance to the core lane
     frontier = [(lid, 0.0) for lid in core]
@@ -107,6 +108,8 @@ def lanes_of_interest(net: RoadNetwork, route: Route, *, corridor_halfwidth: flo
     while frontier:
         lid, dist = frontier.pop(0)
         for p in net.lane(lid).predecessors:
+            if not net.lane(p).allows_cars:
+                continue
             d = dist + net.lane(p).length
             if p in best and best[p] <= d:
                 continue

@@ -26,6 +26,8 @@ class Lane:
         is_internal: True for a lane inside a junction.
         left_neighbour: id of the lane to the left in the same direction, if any.
         opposite: id of the opposite-direction lane sharing this lane's left edge, if any.
+        allows_cars: SUMO lets passenger cars use it (False for sidewalks, bike lanes, rail):
+            neither the ego's lanes nor lanes of hidden cars.
     """
 
     id: str
@@ -39,6 +41,7 @@ class Lane:
     is_internal: bool
     left_neighbour: str | None = None
     opposite: str | None = None
+    allows_cars: bool = True
 
     @property
     def length(self) -> float:
@@ -74,6 +77,12 @@ class RoadNetwork:
         """True when any lane's centreline is not flat (terrain occlusion is then computed)."""
         zs = np.concatenate([ln.centre.z for ln in self.lanes.values()])
         return bool(np.ptp(zs) > 1e-6)
+
+    def first_car_lane(self, edge_id: str) -> str:
+        """The rightmost lane of the edge that passenger cars may use (lane 0 is often a
+        sidewalk or a bike lane); lane 0 when none does."""
+        lanes = self.edge_lanes[edge_id]
+        return next((l for l in lanes if self.lanes[l].allows_cars), lanes[0])
 
     def connecting_lane(self, from_lane: str, to_edge: str) -> list[str]:
         """The chain of internal lanes leading from ``from_lane`` onto ``to_edge``, plus the

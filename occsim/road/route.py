@@ -62,7 +62,7 @@ class Route:
 
 
 def build_route(net: RoadNetwork, edges: tuple[str, ...] | list[str]) -> Route:
-    """Chain the rightmost lane of each edge through the junction lanes joining them.
+    """Chain the rightmost car lane of each edge through the junction lanes joining them.
 
     Raises ValueError naming the first edge that is unknown or not reachable from its
     predecessor.
@@ -73,10 +73,15 @@ def build_route(net: RoadNetwork, edges: tuple[str, ...] | list[str]) -> Route:
     for e in edges:
         if not net.has_edge(e):
             raise ValueError(f"route edge {e!r} is not in the network")
-    lane_ids = [net.edge_lanes[edges[0]][0]]
+    # only lanes cars may use (a sidewalk or bike lane is often an edge's lane 0)
+    cars = {e: [l for l in net.edge_lanes[e] if net.lane(l).allows_cars] for e in edges}
+    for e in edges:
+        if not cars[e]:
+            raise ValueError(f"route edge {e!r} has no lane that allows passenger cars")
+    lane_ids = [cars[edges[0]][0]]
     for prev, nxt in zip(edges, edges[1:]):
         chain = []
-        for cand in net.edge_lanes[prev]:
+        for cand in cars[prev]:
             chain = net.connecting_lane(cand, nxt)
             if chain:
                 if cand != lane_ids[-1]:

@@ -63,6 +63,7 @@ def load_network(net_file: str | Path) -> RoadNetwork:
                 successors=tuple(dict.fromkeys(succ.get(lid, []))),
                 predecessors=tuple(dict.fromkeys(pred.get(lid, []))),
                 is_internal=is_internal, left_neighbour=left, opposite=opp,
+                allows_cars=bool(ln.allows("passenger")),
             )
     junctions = {}
     for node in net.getNodes():

@@ -61,7 +61,7 @@ def check_against_network(sc: Scenario) -> None:
         _check_lane_pos(net, p.lane, p.pos_m, f"parked.{i}")
     for i, v in enumerate(sc.vehicles):
         _check_route(net, v.route, f"vehicle.{i}.route")
-        first = net.edge_lanes[v.route[0]][0]
+        first = net.first_car_lane(v.route[0])
         _check_lane_pos(net, first, v.pos_m, f"vehicle.{i}")
     for i, p in enumerate(sc.pursuers):
         _check_route(net, p.route, f"pursuer.{i}.route")
@@ -104,7 +104,7 @@ def _check_clear_of_ego(net: RoadNetwork, route: Route, sc: Scenario) -> None:
     ego_box = rectangle_corners(x, y, float(route.path.heading(ego.start_s)), ego.length_m, ego.width_m)[0]
     placed = [(f"pursuer.{i}", p.lane, p.pos_m, p.length_m, p.width_m) for i, p in enumerate(sc.pursuers)
               if p.pos_frac is None and p.spawn_time_s == 0.0]
-    placed += [(f"vehicle.{i}", net.edge_lanes[v.route[0]][0], v.pos_m, v.length_m, v.width_m)
+    placed += [(f"vehicle.{i}", net.first_car_lane(v.route[0]), v.pos_m, v.length_m, v.width_m)
                for i, v in enumerate(sc.vehicles)]
     for where, lane, front, length, width in placed:
         if overlaps(ego_box, _body_on_lane(net, lane, front, length, width)[None])[0]:

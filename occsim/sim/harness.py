@@ -161,18 +161,18 @@ class Harness:
         if lane0 != self.route.lane_ids[0]:
             raise ValueError("ego.start_s must lie on the route's first edge")
         ls.vehicle.add(EGO_ID, "ego_route", typeID="occsim_ego", departPos=str(self._sumo_pos(lane0, s0)),
-                       departSpeed=str(ego.start_speed_mps), departLane="0")
+                       departSpeed=str(ego.start_speed_mps), departLane=str(self.net.lane(lane0).index))
         ls.vehicle.setSpeedMode(EGO_ID, 0)
         ls.vehicle.setLaneChangeMode(EGO_ID, 0)
         for i, v in enumerate(sc.vehicles):
             vid, tid = f"vehicle{i}", f"occsim_vehicle{i}"
             self._add_type(tid, v.length_m, v.width_m, vclass="truck", color=(0, 150, 0, 255))
             ls.route.add(f"vehicle_route{i}", list(v.route))
-            first = self.net.edge_lanes[v.route[0]][0]
+            first = self.net.first_car_lane(v.route[0])
             # SUMO inserts without moving it in the insertion step: it stands at pos_m at t = 0
             pos = self._sumo_pos(first, v.pos_m)
             ls.vehicle.add(vid, f"vehicle_route{i}", typeID=tid, departPos=str(pos),
-                           departSpeed=str(v.speed_mps), departLane="0")
+                           departSpeed=str(v.speed_mps), departLane=str(self.net.lane(first).index))
             # its set speed, but never through a vehicle ahead: it brakes as SUMO's car following
             # does, at most its type's 8 m/s^2 = d_max. Harder than d_obs is the follower duty
             # behind the ego; anywhere else it is counted (``obs_decel_violations``): a pursuer
@@ -209,7 +209,7 @@ class Harness:
             off = float(route.lane_start_s[q] - route.lane_start_s[k0])
             occupants.append(Occupant(lane, ego_front - ego.length_m - off, ego_front - off, ego.start_speed_mps))
         for v in sc.vehicles:
-            first = self.net.edge_lanes[v.route[0]][0]
+            first = self.net.first_car_lane(v.route[0])
             occupants.append(Occupant(first, v.pos_m - v.length_m, v.pos_m, v.speed_mps))
         for p in sc.parked:
             occupants.append(Occupant(p.lane, p.pos_m - p.length_m, p.pos_m, 0.0))

@@ -94,6 +94,8 @@ def initial_vehicles(flows: tuple[FlowSpec, ...], net: RoadNetwork, rng: np.rand
         v = f.speed_mps
         for j, edge in enumerate(f.route):
             for lane_id in net.edge_lanes.get(edge, ()):
+                if not net.lane(lane_id).allows_cars:
+                    continue
                 length = net.lane(lane_id).length
                 n = int(rng.poisson(density * length / 1000.0))
                 # off the edge's start by a headway: a vehicle at the end of the edge before

@@ -53,3 +53,34 @@ def test_the_ramp_demo_runs_end_to_end_from_its_sumocfg(tmp_path):
     res = run_episode(sc, PlannerKind("naive"))
     assert res.summary["goal_reached"] and not res.summary["collided"]
     assert res.trace["n_observed"].max() > 0  # its traffic is there and seen
+
+
+def test_a_sidewalk_as_lane_0_is_neither_the_ego_s_lane_nor_a_hidden_car_s(tmp_path):
+    """An edge whose lane 0 is a sidewalk (as OSM imports have): the route, the ego's insertion
+    and the lanes of interest use only lanes that allow cars; the episode runs (it used to end
+    in SUMO's "Invalid departLane definition for vehicle 'ego'")."""
+    import subprocess
+
+    from occsim.episode.loop import run_episode
+    from occsim.planning.base import PlannerKind
+    from occsim.road.lane_graph import lanes_of_interest
+    from occsim.road.route import build_route
+    from occsim.road.sumo_net import load_network
+    from occsim.scenarios.loader import load_scenario
+    from occsim.scenarios.sumo_home import sumo_binary
+
+    (tmp_path / "n.nod.xml").write_text('<nodes><node id="A" x="0" y="0"/><node id="B" x="300" y="0"/></nodes>')
+    (tmp_path / "n.edg.xml").write_text('<edges><edge id="AB" from="A" to="B" numLanes="2" speed="13.9">'
+                                        '<lane index="0" allow="pedestrian" width="2.0"/></edge></edges>')
+    subprocess.run([sumo_binary("netconvert"), "-n", "n.nod.xml", "-e", "n.edg.xml", "-o", "n.net.xml"],
+                   cwd=tmp_path, check=True, capture_output=True)
+    net = load_network(tmp_path / "n.net.xml")
+    lanes = net.edge_lanes["AB"]
+    assert len(lanes) == 2 and not net.lane(lanes[0]).allows_cars and net.lane(lanes[1]).allows_cars
+    route = build_route(net, ["AB"])
+    assert route.lane_ids == (lanes[1],)
+    assert lanes[0] not in lanes_of_interest(net, route).lane_ids
+    (tmp_path / "s.toml").write_text('network = "n.net.xml"\nduration_s = 3\n[ego]\nroute = ["AB"]\n'
+                                     'start_s = 20.0\nstart_speed_mps = 10.0\ngoal_s = 250.0\n')
+    res = run_episode(load_scenario(str(tmp_path / "s.toml")), PlannerKind("naive"))
+    assert not res.summary["collided"] and res.summary["progress_m"] > 20.0

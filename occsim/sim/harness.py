@@ -22,7 +22,7 @@ from occsim.sim import pursuers as pursuer_rules
 from occsim.sim.gui import GuiView
 from occsim.sim.session import STEP_LENGTH_S, Backend, SumoSession
 from occsim.sim.snapshot import EgoPose, Snapshot, VehicleArrays, VehicleKind
-from occsim.sim.traffic import BACKGROUND_TYPE, Occupant, initial_vehicles, write_flow_file
+from occsim.sim.traffic import add_initial_traffic, write_flow_file
 
 EGO_ID = "ego"
 #: SUMO speed mode of scripted vehicles: regard the safe speed, the maximum acceleration and
@@ -95,7 +95,7 @@ class Harness:
         #: steps x vehicles braking harder than d_obs, not as the ego's follower (docs/DESIGN.md §1.1)
         self.obs_decel_violations = 0
         self.first_violation: tuple[float, str, float] | None = None   # (t [s], vehicle, deceleration [m/s^2])
-        #: background vehicles on the road at t = 0 (``_add_initial_traffic``)
+        #: background vehicles on the road at t = 0 (``traffic.add_initial_traffic``)
         self.initial_vehicles = 0
         #: wall time [s] spent in ``step`` so far, by part: ``sumo_step`` (SUMO's own
         #: simulationStep), ``snapshot`` (reading the vehicles back) and ``actuation`` (the
@@ -184,7 +184,8 @@ class Harness:
         for i, p in enumerate(sc.pursuers):
             self._add_type(f"occsim_pursuer{i}", p.length_m, p.width_m, color=(255, 0, 255, 255))
             ls.route.add(f"pursuer_route{i}", list(p.route))
-        initial = self._add_initial_traffic(lane0, s0)
+        initial = add_initial_traffic(ls, sc, self.net, self.route, lane0, s0, self.seed, self._sumo_pos,
+                                      decel=max(sc.odd.d_obs, MIN_SUMO_DECEL))
         self.t0 = ls.simulation.getTime() + self.dt
         self._spawn_due(0.0)
         self._place_ego_at_start()
@@ -193,41 +194,6 @@ class Harness:
         for vid in set(ls.simulation.getPendingVehicles()) & initial:
             ls.vehicle.remove(vid)
         self.initial_vehicles = len(initial & set(ls.vehicle.getIDList()))
-
-    def _add_initial_traffic(self, ego_lane: str, ego_front: float) -> set[str]:
-        """Insert the flows' vehicles already on the road at t = 0 (``traffic.initial_vehicles``,
-        seeded by the run's seed), clear of the ego along its whole route and of the scripted,
-        parked and initial pursuer vehicles. Returns their ids."""
-        sc = self.scenario
-        if not sc.flows:
-            return set()
-        ego, route = sc.ego, self.route
-        k0 = route.lane_ids.index(ego_lane)
-        occupants = []
-        for q, lane in enumerate(route.lane_ids):
-            # the ego in each route lane's own coordinates
-            off = float(route.lane_start_s[q] - route.lane_start_s[k0])
-            occupants.append(Occupant(lane, ego_front - ego.length_m - off, ego_front - off, ego.start_speed_mps))
-        for v in sc.vehicles:
-            first = self.net.first_car_lane(v.route[0])
-            occupants.append(Occupant(first, v.pos_m - v.length_m, v.pos_m, v.speed_mps))
-        for p in sc.parked:
-            occupants.append(Occupant(p.lane, p.pos_m - p.length_m, p.pos_m, 0.0))
-        for p in sc.pursuers:
-            # a pursuer placed by the scenario at the start (one drawn from the hidden set later
-            # is placed clear of what is there then)
-            if p.spawn_time_s <= 0.0 and not p.spawns_in_hidden_set:
-                occupants.append(Occupant(p.lane, p.pos_m - p.length_m, p.pos_m, p.speed_mps))
-        rng = np.random.default_rng([self.seed, 7])
-        ids = set()
-        for b in initial_vehicles(sc.flows, self.net, rng, tuple(occupants), decel=max(sc.odd.d_obs, MIN_SUMO_DECEL)):
-            rid = f"{b.id}_route"
-            self.ls.route.add(rid, list(b.edges))
-            lane = self.net.edge_lanes[b.edges[0]][b.lane_index]
-            self.ls.vehicle.add(b.id, rid, typeID=BACKGROUND_TYPE, departPos=str(self._sumo_pos(lane, b.pos_m)),
-                                departSpeed=str(b.speed_mps), departLane=str(b.lane_index))
-            ids.add(b.id)
-        return ids
 
     def _place_ego_at_start(self) -> None:
         e = self.scenario.ego

@@ -5,12 +5,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
 from occsim.road.lanes import RoadNetwork
-from occsim.scenarios.model import FlowSpec
+from occsim.road.route import Route
+from occsim.scenarios.model import FlowSpec, Scenario
 
 BACKGROUND_TYPE = "occsim_bg"
 #: the background type's footprint [m] (as in the flow file's vType)
@@ -141,3 +143,45 @@ def write_flow_file(flows: tuple[FlowSpec, ...], path: Path, end_s: float, decel
     lines.append("</routes>")
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def scenario_occupants(sc: Scenario, net: RoadNetwork, route: Route, ego_lane: str,
+                       ego_front: float) -> tuple[Occupant, ...]:
+    """What the initial traffic keeps clear of: the ego in every lane of its route (in that
+    lane's own coordinates), the scripted and parked vehicles, and pursuers the scenario places
+    at the start (one drawn from the hidden set later is placed clear of what is there then)."""
+    ego = sc.ego
+    k0 = route.lane_ids.index(ego_lane)
+    out = []
+    for q, lane in enumerate(route.lane_ids):
+        off = float(route.lane_start_s[q] - route.lane_start_s[k0])
+        out.append(Occupant(lane, ego_front - ego.length_m - off, ego_front - off, ego.start_speed_mps))
+    for v in sc.vehicles:
+        out.append(Occupant(net.first_car_lane(v.route[0]), v.pos_m - v.length_m, v.pos_m, v.speed_mps))
+    for p in sc.parked:
+        out.append(Occupant(p.lane, p.pos_m - p.length_m, p.pos_m, 0.0))
+    for p in sc.pursuers:
+        if p.spawn_time_s <= 0.0 and not p.spawns_in_hidden_set:
+            out.append(Occupant(p.lane, p.pos_m - p.length_m, p.pos_m, p.speed_mps))
+    return tuple(out)
+
+
+def add_initial_traffic(ls, sc: Scenario, net: RoadNetwork, route: Route, ego_lane: str, ego_front: float,
+                        seed: int, sumo_pos: Callable[[str, float], float], decel: float) -> set[str]:
+    """Insert the flows' vehicles already on the road at t = 0 through the libsumo/TraCI handle
+    ``ls`` (``initial_vehicles``, seeded by the run's ``seed``, braking at ``decel``), clear of
+    ``scenario_occupants``; ``sumo_pos`` maps a lane arc length to SUMO's lane position.
+    Returns their ids."""
+    if not sc.flows:
+        return set()
+    rng = np.random.default_rng([seed, 7])
+    ids = set()
+    occupants = scenario_occupants(sc, net, route, ego_lane, ego_front)
+    for b in initial_vehicles(sc.flows, net, rng, occupants, decel=decel):
+        rid = f"{b.id}_route"
+        ls.route.add(rid, list(b.edges))
+        lane = net.edge_lanes[b.edges[0]][b.lane_index]
+        ls.vehicle.add(b.id, rid, typeID=BACKGROUND_TYPE, departPos=str(sumo_pos(lane, b.pos_m)),
+                       departSpeed=str(b.speed_mps), departLane=str(b.lane_index))
+        ids.add(b.id)
+    return ids

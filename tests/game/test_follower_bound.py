@@ -1,7 +1,7 @@
 """The follower duty with a history (docs/DESIGN.md §1.2, duty history; issue 19's
 ``summit_obstacle`` after the car is seen): what the danger test does today with a follower
 box behind a stopped ego on the blind summit, what it must keep doing for a box the ego has
-just cut in ahead of, and (strict xfail) what it should do for a box bound since an earlier
+just cut in ahead of, and (an expected failure, strict) what it should do for a box bound since an earlier
 tick."""
 
 import numpy as np

@@ -25,6 +25,12 @@ class ODD:
             model in which an observed vehicle may brake as hard as a hidden one. Default
             4.0 (SUMO's truck ``decel``, the usual minimum braking of responsibility-sensitive
             safety), or d_max if that is lower.
+        hidden_obey_signals: whether a hidden vehicle stops at a red light. False (the only
+            value built): a vehicle the ego cannot see may run a red light, so the ego's
+            green proves nothing about the foe lanes; hidden vehicles are bounded only by
+            a_max, d_max and the speed bound. True would need the foe lights' remaining red
+            time in PlanSafe's pursuer reach (a light may turn green within the horizon), which
+            is not built, so it is refused.
     """
 
     a_max: float = 4.0
@@ -33,8 +39,12 @@ class ODD:
     l_min: float = 3.0
     h_min: float = 1.0
     d_obs: float | None = None
+    hidden_obey_signals: bool = False
 
     def __post_init__(self) -> None:
+        if self.hidden_obey_signals:
+            raise ValueError("odd.hidden_obey_signals = true is not supported: hidden vehicles are assumed to "
+                             "run red lights (PlanSafe has no bound on when a foe's light turns green)")
         for name in ("a_max", "d_max", "l_min", "h_min"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"odd.{name} must be positive, got {getattr(self, name)}")

@@ -20,12 +20,14 @@ from occsim.episode.setup import EpisodeContext
 from occsim.episode.timing import EpisodeTimings, StageClock
 from occsim.episode.trace import TraceRow, trace_frame
 from occsim.game.ego import EgoState
+from occsim.game.signals import SignalObeyer, signal_state
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.base import Decision, Observation, Planner, PlannerKind
 from occsim.planning.context import PlanningContext
 from occsim.planning.registry import make_planner, planner_name
 from occsim.road.footprint import gaps, overlaps, rectangle_corners
 from occsim.road.route import Route, build_route
+from occsim.road.signals import route_signals
 from occsim.scenarios.model import Scenario
 from occsim.scenarios.network_check import cached_network
 from occsim.sim.harness import EgoCommand, Harness
@@ -162,6 +164,7 @@ class _Episode:
         self.admissible: dict[int, bool] = {i: True for i in harness.spawn_states}
         self.mode = "open_loop"
         self.surprises = SurpriseLog()
+        self.signals = SignalObeyer(route_signals(ctx.net, ctx.route), ctx.limits)
         self.surprised = True
         self.rows: list[TraceRow] = []
         self.scene_rows: list[tuple] = []
@@ -193,11 +196,16 @@ class _Episode:
         snap, s = self.snap, self.state
         t = time.perf_counter()
         detected, obstacles, adversaries = self.tracker.update(snap, self.frame.detected)
+        # a red or yellow light the ego must stop at is a wall in every planner's obstacles
+        lines = self.signals.stop_lines(snap.signals, s.s + self.ctx.limits.length / 2, s.v_lon)
+        if lines:
+            walls = SignalObeyer.walls(lines, self.ctx.planning.graph, snap.t)
+            detected, obstacles = detected.plus(walls), obstacles.plus(walls)
         self.surprises.record(snap.t, detected, obstacles)
         self.state = EgoState(s=s.s, l=s.l, v_lon=s.v_lon, v_lat=s.v_lat, t=snap.t)
         obs = Observation(t=snap.t, ego=self.state, speed_limit=self.ctx.planning.speed_limit(self.state.s),
                           obstacles=obstacles, adversaries=adversaries, hidden=self.hidden, detected=detected,
-                          visibility=self.frame.visibility)
+                          visibility=self.frame.visibility, stop_s=SignalObeyer.stop_s(lines))
         self.clock.lap("tracking", t)
         if self.observer is not None:
             self.observer(obs, self.ctx.planning)
@@ -249,7 +257,8 @@ class _Episode:
             plan=decision.plan.ravel().tolist() if replanned else [],
             verify_failed=bool(decision.info.get("verify_failed", False)) if decision else False,
             plan_t0=float(decision.info.get("plan_t0", math.nan)) if decision else math.nan,
-            surprised=self.surprised if decision else True, n_observed=int(np.count_nonzero(self.frame.detected))))
+            surprised=self.surprised if decision else True, n_observed=int(np.count_nonzero(self.frame.detected)),
+            signal=self._next_signal(state.s + limits.length / 2)))
         self.clock.lap("trace", t)
 
     def _advance(self) -> None:
@@ -279,6 +288,10 @@ class _Episode:
         else:
             self.hidden = self.hidden.step(dt, self.frame.cleared)
         clock.lap("hidden_set", t)
+
+    def _next_signal(self, s_front: float) -> str:
+        ahead = [sig for sig in self.signals.signals if sig.s_line >= s_front]
+        return signal_state(self.snap.signals, ahead[0]) if ahead else ""
 
     def _lane_half_free(self, s: float) -> float:
         """Half the free width [m] of the ego's lane at route arc length ``s``."""
@@ -311,6 +324,7 @@ class _Episode:
         summary["obs_decel_violations"] = int(self.h.obs_decel_violations)
         summary["initial_vehicles"] = int(self.h.initial_vehicles)
         summary["observed_max"] = int(trace["n_observed"].max()) if len(trace) else 0
+        summary["signal_red_entries"] = int(self.signals.red_entries)
         return summary
 
 

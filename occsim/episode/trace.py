@@ -46,6 +46,8 @@ class TraceRow:
             ``plan_t0`` is NaN.
         n_observed: vehicles the ego detects at ``t`` (every kind: background, scripted,
             parked, pursuers).
+        signal: SUMO's state character of the next traffic light link on the ego's route
+            ahead of its front (``r``, ``y``, ``G``, ...; "" with none left).
     """
 
     t: float
@@ -74,6 +76,7 @@ class TraceRow:
     plan_t0: float
     surprised: bool
     n_observed: int
+    signal: str = ""
 
 
 #: the columns of ``trace.parquet``, in order

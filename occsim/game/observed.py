@@ -32,6 +32,9 @@ class Observed:
         y: (N,) centre y [m].
         yaw: (N,) heading [rad], counter-clockwise from +x.
         t: time of the snapshot [s].
+        occludes: (N,) whether it blocks the view: a real vehicle does; a stop line's wall
+            (``game.signals``), which the planners must keep clear of like a stopped
+            vehicle, does not. None: every one does.
     """
 
     ids: tuple[str, ...]
@@ -44,9 +47,14 @@ class Observed:
     y: np.ndarray
     yaw: np.ndarray
     t: float = 0.0
+    occludes: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         n = len(self.ids)
+        occ = np.ones(n, dtype=bool) if self.occludes is None else np.asarray(self.occludes, dtype=bool)
+        if occ.shape != (n,):
+            raise ValueError(f"Observed.occludes has shape {occ.shape}, expected ({n},)")
+        object.__setattr__(self, "occludes", occ)
         object.__setattr__(self, "lane", np.ascontiguousarray(self.lane, dtype=np.int64))
         for name in ("lane_s", "speed", "length", "width", "x", "y", "yaw"):
             a = np.ascontiguousarray(getattr(self, name), dtype=np.float64)
@@ -94,7 +102,8 @@ class Observed:
         else:
             x, y, yaw = sx, sy, self.yaw
         return Observed(ids=self.ids, lane=self.lane, lane_s=lane_s, speed=self.speed,
-                        length=self.length, width=self.width, x=x, y=y, yaw=yaw, t=self.t + tau)
+                        length=self.length, width=self.width, x=x, y=y, yaw=yaw, t=self.t + tau,
+                        occludes=self.occludes)
 
     def straight_ahead(self, tau) -> tuple[np.ndarray, np.ndarray]:
         """Positions (x, y) after driving straight along the current heading for ``tau`` [s]
@@ -126,7 +135,17 @@ class Observed:
         return Observed(ids=tuple(i for i in self.ids if i != vehicle_id), lane=self.lane[keep],
                         lane_s=self.lane_s[keep], speed=self.speed[keep], length=self.length[keep],
                         width=self.width[keep], x=self.x[keep], y=self.y[keep], yaw=self.yaw[keep],
-                        t=self.t)
+                        t=self.t, occludes=self.occludes[keep])
+
+    def plus(self, other: "Observed") -> "Observed":
+        """These vehicles followed by ``other``'s (at this snapshot's time)."""
+        if not len(other):
+            return self
+        if not len(self):
+            return Observed(**{**other.__dict__, "t": self.t})
+        cat = {name: np.concatenate([getattr(self, name), getattr(other, name)])
+               for name in ("lane", "lane_s", "speed", "length", "width", "x", "y", "yaw", "occludes")}
+        return Observed(ids=self.ids + other.ids, t=self.t, **cat)
 
 
 def _lane_pose(graph: LaneGraph, lane: np.ndarray, lane_s: np.ndarray):

@@ -3,6 +3,8 @@ behind this interface)."""
 
 from __future__ import annotations
 
+import math
+
 import abc
 from dataclasses import dataclass, field
 from enum import Enum
@@ -52,6 +54,10 @@ class Observation:
             predictions, for planners that play against no one.
         visibility: this tick's lane-sample visibility, or None (kept for observers and
             figures; no planner reads it).
+        stop_s: route arc length [m] that the ego's front must be able to stop before, at
+            its strongest braking, at every state of a plan: a red or yellow light's stop
+            line less the room kept to it (``game.signals``; its wall is also in
+            ``obstacles`` and ``detected``); inf with none.
     """
 
     t: float
@@ -62,6 +68,7 @@ class Observation:
     hidden: HiddenSet
     detected: Observed
     visibility: LaneVisibility | None = None
+    stop_s: float = math.inf
 
 
 @dataclass(frozen=True, eq=False)

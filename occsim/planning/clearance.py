@@ -47,12 +47,27 @@ class EdgeChecker:
                                   self._hl, self._hw, self.boxes, self.n_boxes)
 
     def clear(self, start: EgoState, action, end: EgoState) -> bool:
+        if not self.can_stop(end):
+            return False
         base = int(round((start.t - self.obs.t) / TICK_S))
         return bool(K.edge_clear(start.s, start.l, start.v_lon, start.v_lat, float(action[0]), float(action[1]),
                                  base, self._scene))
 
+    def can_stop(self, end: EgoState) -> bool:
+        """Whether the ego's front can still stop before the observation's ``stop_s`` (a red
+        light) from ``end``. Along an edge of constant acceleration above the strongest
+        braking the point where a full stop would end only moves forward, so the end state
+        decides for the whole edge."""
+        stop_s = self.obs.stop_s
+        if stop_s == math.inf:
+            return True
+        v = end.v_lon
+        return end.s + self.ctx.limits.length / 2 + v * v / (-2.0 * self.ctx.limits.a_lon_min) <= stop_s
+
     def clear_reference(self, start: EgoState, action, end: EgoState) -> bool:
         """Slow numpy/SAT version of ``clear``."""
+        if not self.can_stop(end):
+            return False
         ctx = self.ctx
         pts = rollout_edge(start, action[0], action[1], ctx.lattice.step_s, TICK_S)
         i = np.clip(((pts[:, 0] - ctx.grid_s0) / ctx.grid_ds).astype(np.int64), 0, len(ctx.l_lo) - 1)

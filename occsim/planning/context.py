@@ -116,7 +116,10 @@ class PlanningContext:
         if not len(obstacles):
             return self.statics
         p = obstacles.predict(tau)
-        return self.statics.with_vehicles(p.x, p.y, p.yaw, p.length, p.width)
+        k = p.occludes
+        if not k.any():
+            return self.statics
+        return self.statics.with_vehicles(p.x[k], p.y[k], p.yaw[k], p.length[k], p.width[k])
 
     def predicted_cleared(self, s: float, l: float, tau: float, obstacles: Observed,
                           occluders: Occluders | None = None) -> VisibleIntervals:

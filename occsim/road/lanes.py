@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Mapping
 
 import numpy as np
@@ -57,11 +57,15 @@ class RoadNetwork:
         lanes: lane id -> Lane.
         junction_shapes: junction id -> (M, 2) outline [m] (non-internal, non-dead-end junctions).
         edge_lanes: edge id -> lane ids ordered by index (rightmost first).
+        signal_links: (lane id, the next lane id along the connection: its internal lane, or
+            the target lane where there is none) -> (traffic light id, link index) for every
+            signalised connection; its stop line is the end of the first lane.
     """
 
     lanes: Mapping[str, Lane]
     junction_shapes: Mapping[str, np.ndarray]
     edge_lanes: Mapping[str, tuple[str, ...]]
+    signal_links: Mapping[tuple[str, str], tuple[str, int]] = field(default_factory=dict)
 
     def lane(self, lane_id: str) -> Lane:
         try:

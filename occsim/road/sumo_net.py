@@ -19,6 +19,7 @@ def load_network(net_file: str | Path) -> RoadNetwork:
     succ: dict[str, list[str]] = {}
     pred: dict[str, list[str]] = {}
     edge_lanes: dict[str, tuple[str, ...]] = {}
+    signal_links: dict[tuple[str, str], tuple[str, int]] = {}
     for edge in net.getEdges(withInternal=True):
         ids = []
         for ln in edge.getLanes():
@@ -30,6 +31,8 @@ def load_network(net_file: str | Path) -> RoadNetwork:
                 via = conn.getViaLaneID()
                 target = via if via else conn.getToLane().getID()
                 succ[lid].append(target)
+                if conn.getTLSID():
+                    signal_links[(lid, target)] = (conn.getTLSID(), int(conn.getTLLinkIndex()))
             # internal lanes: sumolib exposes their onward connections the same way
         edge_lanes[edge.getID()] = tuple(ids)
     # internal lanes: successor from the connection table of internal edges
@@ -72,7 +75,7 @@ def load_network(net_file: str | Path) -> RoadNetwork:
         shape = node.getShape()
         if shape and len(shape) >= 3:
             junctions[node.getID()] = np.asarray(shape, dtype=float)[:, :2]
-    return RoadNetwork(lanes=lanes, junction_shapes=junctions, edge_lanes=edge_lanes)
+    return RoadNetwork(lanes=lanes, junction_shapes=junctions, edge_lanes=edge_lanes, signal_links=signal_links)
 
 
 def _centre(net, shape: np.ndarray, length: float, preds: list[str], succs: list[str]) -> Polyline:

@@ -13,18 +13,19 @@ from occsim.scenarios.model import (Behaviour, EgoSpec, FlowSpec, ParkedSpec, Pl
                                     PursuerSpec, Scenario, SensorSpec, VehicleSpec)
 from occsim.scenarios import catalogue
 from occsim.scenarios.additional_files import NamedFile, check_additional_files
-from occsim.scenarios.validation import (apply_override, array, check_keys, choice, integer, number,
+from occsim.scenarios.validation import (apply_override, array, boolean, check_keys, choice, integer, number,
                                          parse_assignment, read_toml, require, string, strings, table)
 
 # key -> kind of value; "list" items of the tables below are tables with their own schema.
-_NUM, _INT, _STR, _LIST, _TABLE, _ROUTE = "number", "integer", "string", "list", "table", "route"
+_NUM, _INT, _STR, _LIST, _TABLE, _ROUTE, _BOOL = "number", "integer", "string", "list", "table", "route", "bool"
 _TOP = {"extends": _STR, "name": _STR, "variant": _STR, "network": _STR, "additional": _LIST,
         "route_files": _LIST, "duration_s": _NUM, "horizon_steps": _INT, "ego": _TABLE, "sensor": _TABLE,
         "odd": _TABLE, "planner": _TABLE, "parked": _LIST, "vehicle": _LIST, "pursuer": _LIST, "traffic": _TABLE}
 _EGO = {"route": _ROUTE, "start_s": _NUM, "start_speed_mps": _NUM, "goal_s": _NUM,
         "length_m": _NUM, "width_m": _NUM}
 _SENSOR = {"range_m": _NUM, "height_m": _NUM, "sample_spacing_m": _NUM, "offset_m": _NUM}
-_ODD = {"a_max": _NUM, "d_max": _NUM, "v_tol": _NUM, "l_min": _NUM, "h_min": _NUM, "d_obs": _NUM}
+_ODD = {"a_max": _NUM, "d_max": _NUM, "v_tol": _NUM, "l_min": _NUM, "h_min": _NUM, "d_obs": _NUM,
+        "hidden_obey_signals": _BOOL}
 _PLANNER = {"horizon_steps": _INT, "step_s": _NUM}
 _PARKED = {"lane": _STR, "pos_m": _NUM, "length_m": _NUM, "width_m": _NUM}
 _VEHICLE = {"route": _ROUTE, "pos_m": _NUM, "speed_mps": _NUM, "length_m": _NUM, "width_m": _NUM}
@@ -54,6 +55,8 @@ def _check_field(key: str, kind: str, value: Any, where: str) -> None:
         integer(value, where, 1 if key in _POSITIVE else None)
     elif kind == _STR:
         string(value, where)
+    elif kind == _BOOL:
+        boolean(value, where)
     elif kind == _LIST:
         array(value, where)
     elif kind == _TABLE:
@@ -211,7 +214,7 @@ def build_scenario(raw: dict, source: Path, default_name: str) -> Scenario:
         planner_raw.setdefault("horizon_steps", raw["horizon_steps"])
     density = float(raw.get("traffic", {}).get("density_scale", 1.0))
     try:
-        odd = ODD(**{k: float(v) for k, v in raw.get("odd", {}).items()})
+        odd = ODD(**{k: v if isinstance(v, bool) else float(v) for k, v in raw.get("odd", {}).items()})
     except ValueError as exc:
         raise OccsimInputError(str(exc)) from None
     return Scenario(

@@ -181,6 +181,12 @@ def integer(value: Any, where: object, lo: int | None = None) -> int:
     return value
 
 
+def boolean(value: Any, where: object) -> bool:
+    if not isinstance(value, bool):
+        raise OccsimInputError(f"{where} must be true or false, got {value!r}")
+    return value
+
+
 def string(value: Any, where: object) -> str:
     if not isinstance(value, str):
         raise OccsimInputError(f"{where} must be a string, got {value!r}")

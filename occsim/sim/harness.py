@@ -17,6 +17,7 @@ import numpy as np
 from occsim.road.footprint import rectangle_corners
 from occsim.road.lanes import RoadNetwork
 from occsim.road.route import Route
+from occsim.road.signals import route_signals
 from occsim.scenarios.model import Scenario
 from occsim.sim import pursuers as pursuer_rules
 from occsim.sim.gui import GuiView
@@ -72,6 +73,8 @@ class Harness:
         self.net = net
         self.route = route
         self.seed = seed
+        #: the traffic lights the ego's route passes (their states go into every snapshot)
+        self.signal_ids = tuple(dict.fromkeys(s.tls_id for s in route_signals(net, route)))
         self.dt = STEP_LENGTH_S
         self._tmp = tempfile.TemporaryDirectory(prefix="occsim_")
         routes = list(scenario.route_files)
@@ -381,7 +384,8 @@ class Harness:
         sumo_coll = tuple(sorted({c.victim if c.collider == EGO_ID else c.collider
                                   for c in ls.simulation.getCollisions()
                                   if EGO_ID in (c.collider, c.victim)}))
-        return Snapshot(t=self.time, ego=ego, others=others, sumo_collisions=sumo_coll)
+        signals = {i: ls.trafficlight.getRedYellowGreenState(i) for i in self.signal_ids}
+        return Snapshot(t=self.time, ego=ego, others=others, sumo_collisions=sumo_coll, signals=signals)
 
     def static_polygons(self) -> list[np.ndarray]:
         """Building-type polygons from the additional files, as (K, 2) arrays (cached)."""

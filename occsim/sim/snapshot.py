@@ -3,8 +3,9 @@ footprint-centre positions, yaw in radians counter-clockwise from +x)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
+from typing import Mapping
 
 import numpy as np
 
@@ -81,9 +82,12 @@ class Snapshot:
         others: every other vehicle.
         sumo_collisions: ids of vehicles SUMO reported in a collision with the ego this step
             (a cross-check only; the footprint check is the collision signal).
+        signals: traffic light id -> its state string (SUMO's characters, one per link), for
+            the lights on the ego's route.
     """
 
     t: float
     ego: EgoPose | None
     others: VehicleArrays
     sumo_collisions: tuple[str, ...]
+    signals: Mapping[str, str] = field(default_factory=dict)

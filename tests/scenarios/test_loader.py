@@ -48,6 +48,8 @@ def test_overrides_address_list_items_and_nested_tables():
     (["odd.d_obs=-1"], "odd.d_obs must be >= 0"),
     (["odd.d_max=3", "odd.d_obs=3.5"], "odd.d_obs must be between 0 and odd.d_max (3), got 3.5"),
     (["parked=[{lane=\"W2J_0\", pos_m=500.0}]"], "beyond the end of lane"),
+    (["odd.hidden_obey_signals=true"], "odd.hidden_obey_signals = true is not supported"),
+    (["odd.hidden_obey_signals=1"], "odd.hidden_obey_signals must be true or false, got 1"),
 ])
 def test_bad_values_give_one_line_errors_naming_the_key(overrides, message):
     with pytest.raises(OccsimInputError) as err:

@@ -139,8 +139,50 @@ def sight_findings(sight: pd.DataFrame | None) -> list[Finding]:
     return out
 
 
-def findings_frame(summary: pd.DataFrame, sight: pd.DataFrame | None = None) -> pd.DataFrame:
-    items = check_findings(summary) + sight_findings(sight) + [naive_collision_finding(summary)]
+#: what identifies a run's outcome for the traffic findings (rounded to the centimetre)
+SIGNATURE = ("progress_m", "closed_loop_ticks", "min_speed_mps", "mean_speed_mps", "ticks")
+
+
+def _signature(row) -> tuple:
+    return tuple(round(float(row[c]), 2) if pd.notna(row[c]) else None for c in SIGNATURE if c in row)
+
+
+def traffic_findings(runs: pd.DataFrame | None, planner: str = "hybrid") -> list[Finding]:
+    """Issue 20's must-show on every ``_traffic`` scenario of the runs table: the planner's
+    runs differ between seeds, and the variant differs from the one without traffic (some
+    seed's run does, by ``SIGNATURE``); pending with fewer than two successful seeds or no run
+    without traffic."""
+    out: list[Finding] = []
+    if runs is None or not len(runs):
+        return out
+    ok = runs[(runs["planner"] == planner) & (runs["status"] == "ok")] if "status" in runs else runs[runs["planner"] == planner]
+    for scenario in dict.fromkeys(s for s in runs["scenario"] if str(s).endswith("_traffic")):
+        rows = ok[ok["scenario"] == scenario]
+        sigs = [_signature(r) for _, r in rows.iterrows()]
+        claim = f"{planner}'s runs differ between seeds"
+        if len(sigs) < 2:
+            out.append(Finding(scenario, claim, None, f"{len(sigs)} ok seed(s)"))
+        else:
+            n = len(set(sigs))
+            out.append(Finding(scenario, claim, n == len(sigs), f"{n} distinct outcomes in {len(sigs)} seeds"))
+        base = ok[ok["scenario"] == scenario.removesuffix("_traffic")]
+        # the variant differs when some seed does: traffic that never meets the ego (oncoming
+        # cars on a straight road) rightly changes nothing in a seed; the evidence says how many
+        claim = f"{planner}'s runs with traffic differ from the run without"
+        if not len(base) or not sigs:
+            out.append(Finding(scenario, claim, None, "no ok run without traffic, or none with it"))
+        else:
+            without = {_signature(r) for _, r in base.iterrows()}
+            same = sum(s in without for s in sigs)
+            out.append(Finding(scenario, claim, same < len(sigs),
+                               f"{same} of {len(sigs)} seeds equal to the run without"))
+    return out
+
+
+def findings_frame(summary: pd.DataFrame, sight: pd.DataFrame | None = None,
+                   runs: pd.DataFrame | None = None) -> pd.DataFrame:
+    items = (check_findings(summary) + sight_findings(sight) + traffic_findings(runs)
+             + [naive_collision_finding(summary)])
     return pd.DataFrame([{"scenario": f.scenario, "claim": f.claim,
                           "holds": "pending" if f.holds is None else ("yes" if f.holds else "NO"),
                           "evidence": f.evidence} for f in items])

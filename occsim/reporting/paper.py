@@ -254,7 +254,7 @@ def run_paper(runner, out_dir: Path = DEFAULT_OUT, experiment_path: Path = PAPER
     summary, _ = write_report(batch.table, out_dir)
     sight, sight_paths = sight_bounds(experiment, batch.table, out_dir)
     atomic_write_bytes(out_dir / "sight_bound.csv", sight.to_csv(index=False).encode())
-    findings = findings_frame(summary, sight)
+    findings = findings_frame(summary, sight, batch.table)
     atomic_write_bytes(out_dir / "findings.md", to_markdown(findings).encode())
     figures = velocity_figures(batch.table, out_dir / TRACES, out_dir / FIGURES) + sight_paths
     if sweep is not None:

@@ -84,3 +84,27 @@ def test_a_sidewalk_as_lane_0_is_neither_the_ego_s_lane_nor_a_hidden_car_s(tmp_p
                                      'start_s = 20.0\nstart_speed_mps = 10.0\ngoal_s = 250.0\n')
     res = run_episode(load_scenario(str(tmp_path / "s.toml")), PlannerKind("naive"))
     assert not res.summary["collided"] and res.summary["progress_m"] > 20.0
+
+
+# The demo's on-ramp reaches the motorway through five short edges (gneE15 231 m, gneE17 25 m,
+# gneE18 80 m, gneE13 17 m, gneE14 23 m) that SUMO splits at plain nodes and merges. The
+# follower rule binds per SUMO lane, so a follower may speed up again when the ego enters the
+# next edge, and a stop there is in Ω only past the entrants' braking distance: Ω along the
+# ramp is a set of islands (l = 0: 17-231, 232-234, 249-254, 282-342, then none until 473 m,
+# 80 m into the motorway). From its stop 20 m before the first edge's end the hybrid finds no
+# plan that reaches the next island, and waits (measured over 30 s: progress 61 m of 310 and a
+# 22 s standstill on the bare network; 81 m with the demo's traffic, stopping at the first
+# edge's end). The baseline stops 17 m further on; the naive planner merges.
+@pytest.mark.xfail(strict=True, reason="the follower rule restarts at each of the ramp's short SUMO edges: "
+                   "Ω has islands 2-5 m long between them, and the hybrid waits before the first")
+def test_on_the_ramp_demo_the_hybrid_merges_onto_the_motorway(tmp_path):
+    from occsim.episode.loop import run_episode
+    from occsim.scenarios.loader import load_scenario
+
+    f = tmp_path / "ramp_merge.toml"
+    f.write_text(f'network = "{_ramp_dir() / "ramp.sumocfg"}"\nduration_s = 30\n[ego]\n'
+                 'route = ["gneE15", "gneE17", "gneE18", "gneE13", "gneE14", "gneE7", "gneE8"]\n'
+                 'start_s = 150.0\nstart_speed_mps = 13.0\ngoal_s = 460.0\n')
+    res = run_episode(load_scenario(str(f)), "hybrid")
+    assert not res.summary["collided"]
+    assert res.summary["goal_reached"]  # on the motorway, 65 m past the merge

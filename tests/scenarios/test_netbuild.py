@@ -5,14 +5,15 @@ from occsim.scenarios.netbuild import build_all, network_names, sources_dir, str
 
 
 def test_packaged_networks_match_a_fresh_netconvert_build_of_the_sources(tmp_path):
-    assert network_names() == ["blind_summit", "overtake", "t_junction"]
+    assert network_names() == ["blind_summit", "highway", "overtake", "t_junction"]
     built = build_all(out_root=tmp_path)
-    assert len(built) == 3
+    assert len(built) == 4
     for path in built:
         packaged = networks_dir() / path.parent.name / path.name
         fresh = strip_generated_header(path.read_text())
         assert fresh == strip_generated_header(packaged.read_text()), f"{path.name} differs from a rebuild"
-        assert "<neigh lane=" in fresh   # opposite lanes share the centre line
+        if path.parent.name != "highway":    # the highway is one carriageway
+            assert "<neigh lane=" in fresh   # opposite lanes share the centre line
 
 
 def test_the_package_holds_only_built_networks_and_the_checkout_only_sources():

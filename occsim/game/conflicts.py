@@ -31,12 +31,23 @@ def own_lane_slots(net: RoadNetwork, cross) -> dict[str, int]:
     return slots
 
 
+def merges_into_route(lane: Lane, route_lanes: set[str]) -> bool:
+    """A lane beside the route that leads into a route lane (the right lane where an
+    acceleration lane on the route ends, any lane drop): its traffic drives into the ego's lane
+    from the side, where the follower rule does not bind it."""
+    return lane.id not in route_lanes and any(s in route_lanes for s in lane.successors)
+
+
 def foe_lanes(net: RoadNetwork, own: dict[str, int] | set[str]) -> list[str]:
-    """Every lane that is not own and is fed by some lane that is not own (or by none)."""
+    """Every lane that is not own and is fed by some lane that is not own (or by none), and
+    every own lane that merges into a route lane (slot 0 of ``own``, when it is a dict)."""
     own_ids = set(own)
+    route_lanes = {lid for lid, q in own.items() if q == 0} if isinstance(own, dict) else set()
     out = []
     for lid, lane in net.lanes.items():
         if lid in own_ids:
+            if merges_into_route(lane, route_lanes):
+                out.append(lid)
             continue
         if lane.predecessors and all(p in own_ids for p in lane.predecessors):
             continue  # only the ego's followers and leaders can be on it

@@ -13,7 +13,10 @@ in its own lanes can reach it, and a follower brakes.
 
 A foe lane is any lane of the network (internal lanes included) that is not one of the ego's
 own lanes and does not leave one of them (those carry the ego's followers and leaders, whom the
-follower rule and the leader gap cover): crossing, merging and oncoming lanes. Its area is the
+follower rule and the leader gap cover): crossing, merging and oncoming lanes; and an own lane
+beside the route that leads into a route lane (a lane drop, such as the right lane where the
+route's acceleration lane ends: its traffic drives into the ego from the side, unbound by the
+follower rule, ``conflicts.merges_into_route``). Its area is the
 centreline buffered by half its width plus the outward bulge of a vehicle body on its curves
 (``conflicts.vertex_bulges``). So the ego may stand inside a junction short of the first foe lane (the creep
 stop line of production stacks); stopping on the opposite lane is still not in Ω.
@@ -304,8 +307,10 @@ def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> 
             if lane.left_neighbour is None:
                 break
             lane, q = net.lane(lane.left_neighbour), q + 1
+    route_lanes = set(route.lane_ids)
     foes = [lid for lid, ln in net.lanes.items()
-            if lid not in own and not (ln.predecessors and set(ln.predecessors) <= set(own))]
+            if (lid not in own and not (ln.predecessors and set(ln.predecessors) <= set(own)))
+            or (lid in own and lid not in route_lanes and any(x in route_lanes for x in ln.successors))]
     slot = None
     for q in sorted(set(own.values())):
         lanes = [lid for lid, b in own.items() if b == q]

@@ -61,8 +61,15 @@ class Route:
         return float(self.lane_start_s[k] + lane_s)
 
 
-def build_route(net: RoadNetwork, edges: tuple[str, ...] | list[str]) -> Route:
+def build_route(net: RoadNetwork, edges: tuple[str, ...] | list[str], *, lane_changes: bool = False) -> Route:
     """Chain the rightmost car lane of each edge through the junction lanes joining them.
+
+    On the first edge the chain starts on its rightmost car lane that leads on; on a later
+    edge it stays on the lane it entered by, so that the path is one continuous chain of
+    lanes (an acceleration lane that merges into the right lane is followed through the merge).
+    An edge left only from another lane than the one entered by (the ego would have to change
+    lanes on it) is refused, unless ``lane_changes`` (a SUMO-driven vehicle's route, for which
+    connectivity is all that matters; its path is then not continuous there).
 
     Raises ValueError naming the first edge that is unknown or not reachable from its
     predecessor.
@@ -79,16 +86,22 @@ def build_route(net: RoadNetwork, edges: tuple[str, ...] | list[str]) -> Route:
         if not cars[e]:
             raise ValueError(f"route edge {e!r} has no lane that allows passenger cars")
     lane_ids = [cars[edges[0]][0]]
-    for prev, nxt in zip(edges, edges[1:]):
-        chain = []
-        for cand in cars[prev]:
-            chain = net.connecting_lane(cand, nxt)
-            if chain:
-                if cand != lane_ids[-1]:
-                    lane_ids[-1] = cand
-                break
+    for k, (prev, nxt) in enumerate(zip(edges, edges[1:])):
+        entered = lane_ids[-1]
+        chain, via = net.connecting_lane(entered, nxt), entered
+        if not chain:
+            for cand in cars[prev]:
+                chain, via = net.connecting_lane(cand, nxt), cand
+                if chain:
+                    break
         if not chain:
             raise ValueError(f"route edge {nxt!r} is not reachable from edge {prev!r}")
+        if via != entered:
+            if k > 0 and not lane_changes:
+                raise ValueError(f"route edge {nxt!r} is reachable from edge {prev!r} only by changing lanes on it "
+                                 f"(from {entered!r}, where the route enters it, to {via!r}): an ego route must be "
+                                 "one chain of connected lanes")
+            lane_ids[-1] = via
         lane_ids.extend(chain)
     lines = [net.lane(l).centre for l in lane_ids]
     starts = np.concatenate([[0.0], np.cumsum([ln.length for ln in lines])[:-1]])

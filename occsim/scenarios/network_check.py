@@ -35,9 +35,9 @@ def cached_network(net_file: Path) -> RoadNetwork:
     return net
 
 
-def _check_route(net: RoadNetwork, route: tuple[str, ...], where: str) -> None:
+def _check_route(net: RoadNetwork, route: tuple[str, ...], where: str, *, lane_changes: bool = False) -> None:
     try:
-        build_route(net, route)
+        build_route(net, route, lane_changes=lane_changes)
     except ValueError as exc:
         raise OccsimInputError(f"{where}: {exc}") from None
 
@@ -60,16 +60,16 @@ def check_against_network(sc: Scenario) -> None:
     for i, p in enumerate(sc.parked):
         _check_lane_pos(net, p.lane, p.pos_m, f"parked.{i}")
     for i, v in enumerate(sc.vehicles):
-        _check_route(net, v.route, f"vehicle.{i}.route")
+        _check_route(net, v.route, f"vehicle.{i}.route", lane_changes=True)
         first = net.first_car_lane(v.route[0])
         _check_lane_pos(net, first, v.pos_m, f"vehicle.{i}")
     for i, p in enumerate(sc.pursuers):
-        _check_route(net, p.route, f"pursuer.{i}.route")
+        _check_route(net, p.route, f"pursuer.{i}.route", lane_changes=True)
         _check_lane_pos(net, p.lane, p.pos_m, f"pursuer.{i}")
         if net.lane(p.lane).edge_id != p.route[0]:
             raise OccsimInputError(f"pursuer.{i}.lane {p.lane!r} is not on its first route edge {p.route[0]!r}")
     for i, f in enumerate(sc.flows):
-        _check_route(net, f.route, f"traffic.flow.{i}.route")
+        _check_route(net, f.route, f"traffic.flow.{i}.route", lane_changes=True)
     _check_clear_of_ego(net, route, sc)
 
 

@@ -90,9 +90,11 @@ def lanes_of_interest(net: RoadNetwork, route: Route, *, corridor_halfwidth: flo
     The corridor is the route's reference path buffered by ``corridor_halfwidth`` (default:
     1.6 x the widest route lane, which covers the ego's lane and the adjacent or oncoming
     lane). Every lane whose centreline enters the corridor is of interest (own lanes ahead,
-    the oncoming lane, crossing and merging lanes, junction internal lanes), and so are their
-    predecessors up to ``upstream_m`` upstream. The ego's own lanes behind its route are
-    included like any other.
+    the oncoming lane, crossing and merging lanes, junction internal lanes), and so is every
+    lane the ego may move into beside a route lane however far out (the same-direction lanes
+    to its left and the opposite edge's lanes: the game's lateral targets, on a multi-lane
+    road beyond the corridor), and their predecessors up to ``upstream_m`` upstream. The ego's
+    own lanes behind its route are included like any other.
     """
     from shapely.geometry import LineString
 
@@ -101,6 +103,7 @@ def lanes_of_interest(net: RoadNetwork, route: Route, *, corridor_halfwidth: flo
     corridor = LineString(route.path.xy).buffer(corridor_halfwidth, cap_style="flat")
     # hidden vehicles are cars: lanes that forbid them (sidewalks, bike lanes) carry none
     core = [lid for lid, ln in net.lanes.items() if ln.allows_cars and LineString(ln.centre.xy).intersects(corridor)]
+    core += [lid for lid in _beside_route(net, route) if lid not in set(core) and net.lane(lid).allows_cars]
     chosen = dict.fromkeys(core)
     # upstream: breadth-first over predecessors, accumulating distance to the core lane
     frontier = [(lid, 0.0) for lid in core]
@@ -119,3 +122,17 @@ def lanes_of_interest(net: RoadNetwork, route: Route, *, corridor_halfwidth: flo
             chosen[p] = None
             frontier.append((p, d))
     return LaneGraph.from_lanes(net, list(chosen))
+
+
+def _beside_route(net: RoadNetwork, route: Route) -> list[str]:
+    """The lanes beside the route's lanes, leftwards: same-direction neighbours, then the lanes
+    of the opposite edge (as the game's cross-section bands them)."""
+    out: list[str] = []
+    for rid in route.lane_ids:
+        lane = net.lane(rid)
+        while lane.left_neighbour is not None:
+            lane = net.lane(lane.left_neighbour)
+            out.append(lane.id)
+        if lane.opposite is not None and lane.opposite in net.lanes:
+            out.extend(net.edge_lanes[net.lane(lane.opposite).edge_id])
+    return list(dict.fromkeys(out))

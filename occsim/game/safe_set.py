@@ -245,7 +245,8 @@ def own_junctions(net: RoadNetwork, lanes: list[str]) -> list:
     inside = [net.lane(lid) for lid in lanes if net.lane(lid).is_internal]
     if not inside:
         return []
-    lines = shapely.linestrings([np.asarray(ln.centre.xy) for ln in inside])
+    # one linestring each: internal lanes have different vertex counts (a turn's arc, a straight)
+    lines = np.array([shapely.LineString(np.asarray(ln.centre.xy)) for ln in inside], dtype=object)
     out = []
     for shape in net.junction_shapes.values():
         poly = shapely.Polygon(shape)

@@ -116,8 +116,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     when given; it must agree with ``v_cap`` element by element).
 
     ``stop_line(final_state)``: the room [m] to the next place where the ego may have to stop
-    (the creep stop line of a junction; inf past it or where there is none), since past it
-    nothing is known yet. It caps the tail's credit too, and a plan also pays ``ARRIVAL_COST``
+    (the creep stop line of a junction; on a junction's foe lane, the line of the next conflict
+    after it; inf where none follows), since past it nothing is known yet. It caps the tail's credit too, and a plan also pays ``ARRIVAL_COST``
     per second it would still need to come to rest there (``time_to_stop_at``; at most ``tail_s``, so that the term is
     continuous where the cap starts to bind and vanishes at the line): all plans that can reach
     the line within the tail would otherwise be worth the same progress, and a plan that waits

@@ -107,6 +107,31 @@ def creep_room(ctx: PlanningContext) -> Callable[[EgoState], float]:
     return room
 
 
+def stop_line_room(ctx: PlanningContext) -> Callable[[EgoState], float]:
+    """For a plan's final state: the room [m] to the next creep stop line the ego has still to
+    reach, the search's ``stop_line``. As :func:`creep_room`, except on a foe lane: there it is
+    the line of the next conflict after that lane (inf when none follows), not inf. A plan that
+    ends its horizon on a junction's foe lane is as far from the next junction's line as one
+    that has crossed it, and pays the same for the time it still needs to get there; with inf,
+    a plan that waits and ends on the foe lane paid nothing and beat the plan that goes now
+    and crosses it (the ego stood at the line of the second of two junctions for good)."""
+    grid, end = ctx.game.grid, ctx.game.safe.creep_end
+    # an inf cell (on a foe lane, or clear up to the grid's end) takes the line of the first
+    # finite cell ahead of it
+    n = len(end)
+    finite = np.where(np.isfinite(end), np.arange(n), n)
+    first = np.minimum.accumulate(finite[::-1])[::-1]
+    ahead = np.where(first < n, np.asarray(end)[np.minimum(first, n - 1)], np.inf)
+
+    def room(state: EgoState) -> float:
+        i = int(math.floor((state.s - grid.s0) / grid.ds))
+        if not 0 <= i < grid.n_s:
+            return math.inf
+        return max(float(ahead[i]) - state.s, 0.0)
+
+    return room
+
+
 def leader_room(ctx: PlanningContext, obs: Observation) -> Callable[[EgoState], float]:
     """For a plan's final state: how far the ego can still get in ``LatticeSpec.tail_s`` before
     it reaches an observed vehicle ahead that it overlaps laterally (at that vehicle's

@@ -13,7 +13,7 @@ from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Observation, PlannerKind
-from occsim.planning.clearance import EdgeChecker, lane_penalties, creep_room, leader_room
+from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room, stop_line_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.mode_machine import ModeMachinePlanner
 from occsim.planning.plan import Plan
@@ -97,6 +97,6 @@ class HybridPlanner(ModeMachinePlanner):
                      max_expansions=self.max_expansions, max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, obs, self._previous_actions(obs), slow_then_go=True),
                      tail_room=leader_room(ctx, obs), v_cap_many=ctx.speed_limits,
-                     stop_line=creep_room(ctx))
+                     stop_line=stop_line_room(ctx))
         self.last_info = res.info()
         return Plan.from_search(res, dt)

@@ -13,7 +13,7 @@ from occsim.game.ego import EgoState
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Decision, Mode, Observation, Planner, PlannerKind, integrate
-from occsim.planning.clearance import EdgeChecker, lane_penalties, creep_room, leader_room
+from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room, stop_line_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.plan import Plan, follow
 
@@ -47,7 +47,7 @@ class NaivePlanner(Planner):
                      max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, obs, self._previous_actions(obs)),
                      tail_room=leader_room(ctx, edges.obs), v_cap_many=ctx.speed_limits,
-                     stop_line=creep_room(ctx))
+                     stop_line=stop_line_room(ctx))
         self.last_info = res.info()
         return Plan.from_search(res, ctx.lattice.step_s)
 

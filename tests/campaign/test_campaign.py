@@ -83,8 +83,8 @@ def test_every_sample_runs_once_per_planner_with_the_same_scenario_and_seed():
 def test_the_shipped_campaign_covers_every_family_with_and_without_traffic():
     config = load_campaign(CAMPAIGN_TOML)
     families = {label.removesuffix("_traffic") for label in config.labels}
-    assert families == {"summit", "junction_pass", "overtake_complete"}
-    assert len(config.labels) == 6
+    assert families == {"summit", "junction_pass", "overtake_complete", "urban_cross", "urban_turn"}
+    assert len(config.labels) == 10
     for label in config.labels:
         space = config.space(label)
         own = {p.lane for p in load_scenario_values(space.scenario, ()).pursuers}

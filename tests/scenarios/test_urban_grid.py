@@ -6,7 +6,6 @@ per session and the tests read the summaries a user reads in ``summary.json``.
 """
 
 import math
-import re
 import xml.etree.ElementTree as ET
 from functools import lru_cache
 

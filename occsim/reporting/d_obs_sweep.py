@@ -48,11 +48,16 @@ def d_obs_table(runs: pd.DataFrame) -> pd.DataFrame:
                      "overtake_time_s": float(times.mean()) if times.notna().any() else float("nan"),
                      "min_gap_to_pursuer_m": float(gaps.min()) if gaps.notna().any() else float("nan"),
                      "collisions": int(g["collided"].astype(bool).sum())})
-    table = pd.DataFrame(rows, columns=COLUMNS)
-    if len(table):
-        key = table.assign(_s=table["scenario"].map(scenarios.index), _p=table["planner"].map(_order))
-        table = table.loc[key.sort_values(["_s", "_p", "d_obs"], kind="stable").index].reset_index(drop=True)
-    return table
+    return order_rows(pd.DataFrame(rows, columns=COLUMNS), scenarios, "d_obs")
+
+
+def order_rows(table: pd.DataFrame, scenarios: list[str], value: str) -> pd.DataFrame:
+    """A sweep table's rows with scenarios in ``scenarios`` order, planners in paper order and
+    the swept ``value`` column ascending."""
+    if not len(table):
+        return table
+    key = table.assign(_s=table["scenario"].map(scenarios.index), _p=table["planner"].map(_order))
+    return table.loc[key.sort_values(["_s", "_p", value], kind="stable").index].reset_index(drop=True)
 
 
 def d_obs_figure(table: pd.DataFrame, path: Path) -> Path:

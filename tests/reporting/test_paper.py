@@ -54,7 +54,13 @@ def test_paper_job_writes_table_findings_figures_and_readme(experiment_file, tmp
                        experiment_file(TINY_SWEEP, "s.toml"), experiment_file(TINY_D_OBS, "d.toml"), progress=False)
     runs = pd.read_parquet(out / "runs.parquet")
     assert len(runs) == 2 and (runs["status"] == "ok").all()
-    assert len(pd.read_parquet(out / "density_sweep" / "runs.parquet")) == 2
+    sweep_runs = pd.read_parquet(out / "density_sweep" / "runs.parquet")
+    assert len(sweep_runs) == 2
+    density = pd.read_csv(out / "density_sweep.csv")
+    assert list(density["density_scale"]) == [0.5, 1.5] and list(density["runs"]) == [1, 1]
+    assert list(density["progress_m"]) == pytest_approx(list(sweep_runs.sort_values(
+        "param.traffic.density_scale")["progress_m"]))
+    assert (out / "density_sweep.md").read_text().count("summit_traffic") == 2
     d_obs_runs = pd.read_parquet(out / "d_obs_sweep" / "runs.parquet")
     assert sorted(d_obs_runs["param.odd.d_obs"]) == [0.0, 2.0] and (d_obs_runs["status"] == "ok").all()
     d_obs = pd.read_csv(out / "d_obs_sweep.csv")

@@ -11,6 +11,10 @@ its fitted growth.
 - **Horizon.** ``overtake_complete`` (and in a full run ``junction_pass`` and ``summit``) with
   ``horizon_steps`` overridden; the figure is the hybrid's median replanning time, the fit its
   log-log slope.
+- **Observed vehicles.** The highway's three lanes filled with traffic at 3 m/s from the first
+  tick, ahead of and behind the ego, at several densities; per replanning tick the vehicles
+  detected and those within sensor range, and the replanning time. The figure is the median
+  per bin of observed vehicles; the fit a line over every replan.
 """
 
 from __future__ import annotations
@@ -146,4 +150,84 @@ def horizon_scaling(scenarios: dict[str, str], horizons=HORIZONS, duration_s: fl
         ok = [(h, m) for h, m in zip(horizons, medians) if np.isfinite(m) and m > 0]
         out[f"replan_loglog_slope_horizon_{key}"] = (loglog_fit(*zip(*ok)).slope if len({h for h, _ in ok}) >= 2
                                                       else float("nan"))
+    return out
+
+
+#: vehicles per km and lane drawn for the observed-vehicles curve on the highway's three lanes,
+#: ahead of and behind the ego, from empty to a crawling queue (the placement's headways thin
+#: the densest draw)
+OBSERVED_DENSITIES = (0.0, 25.0, 50.0, 150.0)
+#: the crowd's and the ego's speed [m/s]
+OBSERVED_SPEED_MPS = 3.0
+#: bins of vehicles observed at a replanning tick for the curve's medians
+OBSERVED_BIN = 5
+
+
+def observed_crowd_toml(density_vpkm: float) -> str:
+    """``highway_pass`` without its trucks and its pursuer, the ego at ``OBSERVED_SPEED_MPS``
+    in traffic on every lane of its route at that speed and ``density_vpkm``, from the first
+    tick."""
+    lines = ['extends = "highway_pass"', f'name = "observed_crowd_{density_vpkm:g}"', "pursuer = []", "vehicle = []",
+             "", "[ego]", f"start_speed_mps = {OBSERVED_SPEED_MPS}", ""]
+    if density_vpkm > 0:
+        lines += ["[[traffic.flow]]", 'route = ["W2M", "M2A", "A2D", "D2E"]', "rate_vph = 0.0",
+                  f"speed_mps = {OBSERVED_SPEED_MPS}", f"density_vpkm = {density_vpkm}", ""]
+    return "\n".join(lines)
+
+
+def observed_samples(densities=OBSERVED_DENSITIES, duration_s: float = 10.0, progress=print):
+    """Per replanning tick of the hybrid in ``observed_crowd_toml`` at each density: (vehicles
+    detected, vehicles within sensor range, replanning time [ms]) as an (N, 3) array."""
+    from occsim.episode.loop import run_episode
+    from occsim.scenarios.loader import load_scenario
+
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="occsim_bench_observed_") as tmp:
+        for density in densities:
+            progress(f"bench: hybrid in {density:g} veh/km per lane")
+            path = Path(tmp) / f"crowd_{density:g}.toml"
+            path.write_text(observed_crowd_toml(density))
+            sc = load_scenario(str(path), [f"duration_s={duration_s}"])
+            res = run_episode(sc, "hybrid", record_scene=True)
+            tr, scene = res.trace, res.scene
+            ego = tr[["t", "x", "y"]].rename(columns={"x": "x_ego", "y": "y_ego"})
+            near = scene.merge(ego, on="t", how="left")
+            in_range = np.hypot(near["x"] - near["x_ego"], near["y"] - near["y_ego"]) <= sc.sensor.range_m
+            counts = in_range.groupby(near["t"]).sum()
+            for row in tr[tr["replanned"]].itertuples(index=False):
+                rows.append((row.n_observed, int(counts.get(row.t, 0)), row.plan_ms))
+    return np.array(rows, dtype=float).reshape(-1, 3)
+
+
+def observed_scaling(densities=OBSERVED_DENSITIES, duration_s: float = 10.0, progress=print) -> dict:
+    """The hybrid's replanning time against the vehicles it observes: the median per bin of
+    ``OBSERVED_BIN`` observed vehicles (``replan_ms_median_observed_<lo>``), the linear fit
+    over every replanning tick (ms per observed vehicle), the log-log slope of the bins'
+    medians (against the bin's mean count, bins with a vehicle in them), the largest counts
+    seen and the ratio of the busiest bin's median to the emptiest's."""
+    samples = observed_samples(densities, duration_s, progress)
+    out: dict = {"observed_replans": int(len(samples))}
+    if not len(samples):
+        return out
+    obs, rng, ms = samples[:, 0], samples[:, 1], samples[:, 2]
+    out["observed_max"] = int(obs.max())
+    out["in_range_max"] = int(rng.max())
+    bins = (obs // OBSERVED_BIN).astype(int)
+    meds = []
+    for b in sorted(set(bins.tolist())):
+        sel = bins == b
+        out[f"replan_ms_median_observed_{b * OBSERVED_BIN}"] = float(np.median(ms[sel]))
+        out[f"replan_observed_mean_{b * OBSERVED_BIN}"] = float(obs[sel].mean())
+        out[f"replans_observed_{b * OBSERVED_BIN}"] = int(sel.sum())
+        meds.append(float(np.median(ms[sel])))
+    if np.ptp(obs) > 0:
+        line = linear_fit(obs, ms)
+        out["replan_ms_per_observed_vehicle"] = line.slope
+        out["replan_ms_observed_fit_intercept"] = line.intercept
+    xs = [out[f"replan_observed_mean_{b * OBSERVED_BIN}"] for b in sorted(set(bins.tolist()))]
+    usable = [(x, m) for x, m in zip(xs, meds) if x >= 1 and m > 0]
+    if len({x for x, _ in usable}) >= 2:
+        out["replan_loglog_slope_observed"] = loglog_fit(*zip(*usable)).slope
+    if len(meds) >= 2:
+        out["replan_ratio_busiest_vs_emptiest_observed"] = meds[-1] / meds[0]
     return out

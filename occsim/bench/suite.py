@@ -129,7 +129,7 @@ def collect(quick: bool = False, progress: Callable[[str], None] = print) -> dic
     from occsim.bench.budget import run_budget
     from occsim.bench.hidden import bench as bench_hidden
     from occsim.bench.memory import bench_memory
-    from occsim.bench.scaling import horizon_scaling, vehicle_scaling
+    from occsim.bench.scaling import OBSERVED_DENSITIES, horizon_scaling, observed_scaling, vehicle_scaling
     from occsim.bench.visibility import bench_visibility
 
     out: dict = dict(machine())
@@ -145,6 +145,9 @@ def collect(quick: bool = False, progress: Callable[[str], None] = print) -> dic
         ("scaling: vehicles", lambda: vehicle_scaling(duration_s=2.0 if quick else 10.0, progress=progress)),
         ("scaling: horizon", lambda: horizon_scaling(horizon_scenarios(quick), duration_s=8.0 if quick else None,
                                                      progress=progress)),
+        ("scaling: observed vehicles", lambda: observed_scaling(
+            (OBSERVED_DENSITIES[0], OBSERVED_DENSITIES[-1]) if quick else OBSERVED_DENSITIES,
+            duration_s=5.0 if quick else 10.0, progress=progress)),
         ("memory", lambda: bench_memory(quick)),
         ("batch scaling", lambda: bench_batch(quick)),
     ]
@@ -194,7 +197,7 @@ def write_figures(figures: dict, folder: Path) -> list[Path]:
     """``scaling_vehicles.png`` and ``scaling_horizon.png`` from the JSON figures (each only if
     its points are there), with the power law fitted through the points."""
     from occsim.bench.scaling import HORIZONS, VEHICLE_COUNTS, loglog_fit
-    from occsim.reporting.bench_figures import draw_scaling
+    from occsim.reporting.bench_figures import draw_binned, draw_scaling
 
     written = []
     counts = [n for n in VEHICLE_COUNTS if f"harness_ms_per_tick_{n}_vehicles" in figures]
@@ -219,6 +222,16 @@ def write_figures(figures: dict, folder: Path) -> list[Path]:
     if series:
         written.append(draw_scaling(folder / "scaling_horizon.png", series, fits, "horizon [lattice steps]",
                                     "median hybrid replanning time [ms]", "Replanning time against the horizon"))
+    bins = sorted(int(k.rsplit("_", 1)[1]) for k in figures if k.startswith("replan_ms_median_observed_"))
+    if len(bins) >= 2:
+        xs = [figures[f"replan_observed_mean_{b}"] for b in bins]
+        ys = [figures[f"replan_ms_median_observed_{b}"] for b in bins]
+        fit = ((figures["replan_ms_per_observed_vehicle"], figures["replan_ms_observed_fit_intercept"])
+               if "replan_ms_per_observed_vehicle" in figures else None)
+        written.append(draw_binned(folder / "scaling_observed.png", xs, ys, fit, "vehicles observed at the replan",
+                                   "hybrid replanning time [ms]",
+                                   f"Replanning against observed vehicles (up to {figures.get('in_range_max', '?')} "
+                                   "in range)"))
     return written
 
 

@@ -41,3 +41,24 @@ def draw_scaling(path: Path, series: dict[str, tuple[list[float], list[float]]],
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)
     return path
+
+
+def draw_binned(path: Path, x: list[float], y: list[float], fit: tuple[float, float] | None, xlabel: str,
+                ylabel: str, title: str) -> Path:
+    """Points (x, y) on linear axes (a bin's mean x and its median y) and, with ``fit`` =
+    (slope, intercept), that line dashed over the same x range, its slope in the legend."""
+    fig = new_figure(5.5, 3.8)
+    ax = fig.add_subplot(1, 1, 1)
+    line, = ax.plot(x, y, marker="o", linestyle="-", label="median per bin")
+    if fit is not None:
+        xs = np.linspace(min(x), max(x), 20)
+        ax.plot(xs, fit[1] + fit[0] * xs, linestyle="--", color=line.get_color(),
+                label=f"least squares over every replan: {fit[0]:+.2f} per vehicle")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    return path

@@ -121,3 +121,33 @@ def test_horizon_fit_skips_a_horizon_without_replans(monkeypatch):
     assert out["replan_loglog_slope_horizon_summit"] == pytest.approx(1.0)
     out = scaling.horizon_scaling({"summit": "summit"}, horizons=(6, 10), progress=lambda msg: None)
     assert math.isnan(out["replan_loglog_slope_horizon_summit"])
+
+
+def test_observed_scaling_bins_replans_by_vehicles_observed_and_counts_those_in_range(monkeypatch):
+    import pandas as pd
+
+    import occsim.episode.loop as loop
+    from occsim.bench.scaling import OBSERVED_BIN, observed_crowd_toml, observed_scaling
+
+    assert "density_vpkm = 50.0" in observed_crowd_toml(50.0) and "traffic" not in observed_crowd_toml(0.0)
+
+    def fake_run(scenario, planner, record_scene=False, **kw):
+        assert planner == "hybrid" and record_scene
+        d = scenario.flows[0].density_vpkm if scenario.flows else 0.0
+        n_obs = int(d // 10)  # 0 or 15 observed
+        ts = [0.0, 0.5, 1.0]
+        trace = pd.DataFrame({"t": ts, "x": 0.0, "y": 0.0, "replanned": [True, False, True],
+                              "n_observed": n_obs, "plan_ms": [10.0 + 2.0 * n_obs] * 3})
+        # vehicles at 10 m and 200 m from the ego at every tick: only the first in range (150 m)
+        scene = pd.DataFrame([(t, f"v{k}", "background", x, 0.0, 0.0, 4.5, 1.8, 3.0)
+                              for t in ts for k, x in enumerate([10.0] * (2 * n_obs) + [200.0])],
+                             columns=["t", "id", "kind", "x", "y", "yaw", "length", "width", "speed"])
+        return EpisodeResult(summary={}, trace=trace, scene=scene)
+
+    monkeypatch.setattr(loop, "run_episode", fake_run)
+    out = observed_scaling(densities=(0.0, 150.0), duration_s=1.0, progress=lambda msg: None)
+    assert out["observed_replans"] == 4 and out["observed_max"] == 15 and out["in_range_max"] == 30
+    assert out["replan_ms_median_observed_0"] == 10.0 and out[f"replan_ms_median_observed_{3 * OBSERVED_BIN}"] == 40.0
+    assert out["replan_ms_per_observed_vehicle"] == pytest.approx(2.0)
+    assert out["replan_ms_observed_fit_intercept"] == pytest.approx(10.0)
+    assert out["replan_ratio_busiest_vs_emptiest_observed"] == pytest.approx(4.0)

@@ -18,9 +18,12 @@ BACKGROUND_TYPE = "occsim_bg"
 #: the background type's footprint [m] (as in the flow file's vType)
 BACKGROUND_LENGTH_M = 4.5
 BACKGROUND_WIDTH_M = 1.8
-#: time headway and standstill gap kept between vehicles placed at t = 0 [s, m]
+#: time headway and standstill gap kept between vehicles placed at t = 0 [s, m]: SUMO inserts
+#: a vehicle only where its car following (minGap 2.5 m, tau 1 s) is already safe, so the
+#: placement's gap must exceed minGap + speed x tau; with 2 m it refused about 2 in 3 of a
+#: dense queue
 HEADWAY_S = 1.0
-STANDSTILL_GAP_M = 2.0
+STANDSTILL_GAP_M = 3.0
 #: the braking a placed follower is given credit for when closing on a slower leader [m/s^2]
 PLACEMENT_DECEL = 4.0
 

@@ -159,16 +159,19 @@ def horizon_scaling(scenarios: dict[str, str], horizons=HORIZONS, duration_s: fl
 OBSERVED_DENSITIES = (0.0, 25.0, 50.0, 150.0)
 #: the crowd's and the ego's speed [m/s]
 OBSERVED_SPEED_MPS = 3.0
+#: the sensor's range in the crowd [m]: the planner's cost grows with what is in it
+OBSERVED_RANGE_M = 250.0
 #: bins of vehicles observed at a replanning tick for the curve's medians
 OBSERVED_BIN = 5
 
 
 def observed_crowd_toml(density_vpkm: float) -> str:
     """``highway_pass`` without its trucks and its pursuer, the ego at ``OBSERVED_SPEED_MPS``
-    in traffic on every lane of its route at that speed and ``density_vpkm``, from the first
-    tick."""
+    300 m into the motorway's three-lane stretch, in traffic on every lane of its route at that
+    speed and ``density_vpkm`` from the first tick, its sensor reaching ``OBSERVED_RANGE_M``."""
     lines = ['extends = "highway_pass"', f'name = "observed_crowd_{density_vpkm:g}"', "pursuer = []", "vehicle = []",
-             "", "[ego]", f"start_speed_mps = {OBSERVED_SPEED_MPS}", ""]
+             "", "[ego]", f"start_speed_mps = {OBSERVED_SPEED_MPS}", "start_s = 300.0", "",
+             "[sensor]", f"range_m = {OBSERVED_RANGE_M}", ""]
     if density_vpkm > 0:
         lines += ["[[traffic.flow]]", 'route = ["W2M", "M2A", "A2D", "D2E"]', "rate_vph = 0.0",
                   f"speed_mps = {OBSERVED_SPEED_MPS}", f"density_vpkm = {density_vpkm}", ""]

@@ -138,9 +138,9 @@ def test_observed_scaling_bins_replans_by_vehicles_observed_and_counts_those_in_
         ts = [0.0, 0.5, 1.0]
         trace = pd.DataFrame({"t": ts, "x": 0.0, "y": 0.0, "replanned": [True, False, True],
                               "n_observed": n_obs, "plan_ms": [10.0 + 2.0 * n_obs] * 3})
-        # vehicles at 10 m and 200 m from the ego at every tick: only the first in range (150 m)
+        # vehicles at 10 m and 300 m from the ego at every tick: only the first in range (250 m)
         scene = pd.DataFrame([(t, f"v{k}", "background", x, 0.0, 0.0, 4.5, 1.8, 3.0)
-                              for t in ts for k, x in enumerate([10.0] * (2 * n_obs) + [200.0])],
+                              for t in ts for k, x in enumerate([10.0] * (2 * n_obs) + [300.0])],
                              columns=["t", "id", "kind", "x", "y", "yaw", "length", "width", "speed"])
         return EpisodeResult(summary={}, trace=trace, scene=scene)
 

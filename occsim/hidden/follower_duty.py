@@ -10,13 +10,17 @@ as hard as ``d_max`` (the proof is in §1.2; the simulation test is
 ``tests/hidden/test_follower_duty.py``), so a vehicle that obeys the rule never touches the
 ego as long as the ego stays in the lane.
 
-Plain floats, no tracker state: the predicate that a duty history (a ``bound`` flag carried by
-the hidden set, §1.2) would be built on.
+The predicate on plain floats, its elementwise form, and the flag rule that the hidden set's
+duty history is built on (``bound_flags``; ``HiddenSet.bind_followers`` applies it, the game
+layer supplies where the ego is: ``game/follower_binding.py``).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+
+import numpy as np
 
 from occsim.odd import ODD
 
@@ -64,3 +68,71 @@ def duty_compliant(front: float, speed: float, ego_rear: float, ego_speed: float
         return False
     stop = follower_stopping_point(front, speed, odd, delay, v_cap)
     return stop <= ego_stopping_point(ego_rear, ego_speed, ego_brake)
+
+
+def follower_stopping_points(front: np.ndarray, speed: np.ndarray, odd: ODD, delay: float,
+                             v_cap: np.ndarray) -> np.ndarray:
+    """``follower_stopping_point`` elementwise over arrays [m] (fronts [m], speeds and caps
+    [m/s])."""
+    front, speed, v_cap = np.broadcast_arrays(np.asarray(front, float), np.asarray(speed, float),
+                                              np.asarray(v_cap, float))
+    below = speed < v_cap
+    t_cap = np.where(below, np.minimum((v_cap - speed) / odd.a_max, delay), 0.0)
+    # accelerating up to the cap (or for the whole delay), then at the cap; at or above the
+    # cap the whole delay at the current speed
+    run = np.where(below, speed * t_cap + 0.5 * odd.a_max * t_cap * t_cap + v_cap * (delay - t_cap),
+                   speed * delay)
+    u1 = np.where(below, speed + odd.a_max * t_cap, speed)
+    return front + run + u1 * u1 / (2.0 * odd.d_max)
+
+
+@dataclass(frozen=True)
+class EgoOnLanes:
+    """Where the ego's follower duty can hold at one pose: the lanes it is certainly present
+    in, with a lower bound of its rear and of its stopping point on each.
+
+    Attributes:
+        lane: (m,) lane indices (into the hidden set's lane graph).
+        rear: (m,) the ego's rear on each lane, or less [m of that lane's arc length].
+        stop: (m,) where that rear comes to rest at the ego's hardest braking, or less [m]
+            (``ego_stopping_point``).
+        ego_brake: the ego's hardest braking, a positive number [m/s^2].
+    """
+
+    lane: np.ndarray
+    rear: np.ndarray
+    stop: np.ndarray
+    ego_brake: float
+
+    @staticmethod
+    def nowhere(ego_brake: float) -> "EgoOnLanes":
+        z = np.zeros(0)
+        return EgoOnLanes(lane=np.zeros(0, dtype=np.int64), rear=z, stop=z.copy(), ego_brake=float(ego_brake))
+
+
+def bound_flags(lane: np.ndarray, hi: np.ndarray, v_hi: np.ndarray, was_bound: np.ndarray, ego: EgoOnLanes,
+                cap: np.ndarray, odd: ODD, delay: float) -> np.ndarray:
+    """The follower flag of each shadow at a pose of the ego (docs/DESIGN.md §1.2, duty
+    history): True for a shadow on a lane where the ego is certainly present (``ego``) that
+    lies wholly behind the ego's rear there (``hi`` [m], the front of its foremost vehicle),
+    whose lane's entrants are compliant (a front at the lane start at the lane's top speed
+    ``cap[lane]`` [m/s]) and which was bound already (``was_bound``) or whose corner state
+    (``hi``, ``v_hi`` [m/s]) is compliant (``duty_compliant``: stops no farther than the ego's
+    stopping point after the reaction ``delay`` [s]). False for every other shadow, and for
+    all of them when ``d_max`` exceeds the ego's braking (the duty could not protect it)."""
+    lane = np.asarray(lane, dtype=np.int64)
+    out = np.zeros(lane.shape[0], dtype=bool)
+    if lane.shape[0] == 0 or ego.lane.shape[0] == 0 or odd.d_max > ego.ego_brake:
+        return out
+    where = {int(k): m for m, k in enumerate(ego.lane)}
+    m = np.array([where.get(int(k), -1) for k in lane], dtype=np.int64)
+    on = m >= 0
+    if not on.any():
+        return out
+    mi = np.where(on, m, 0)
+    rear, stop = ego.rear[mi], ego.stop[mi]
+    v_cap = np.asarray(cap, dtype=float)[lane]
+    entrants = follower_stopping_points(np.zeros(lane.shape[0]), v_cap, odd, delay, v_cap) <= stop
+    corner = follower_stopping_points(hi, v_hi, odd, delay, v_cap) <= stop
+    out[:] = on & (np.asarray(hi) <= rear) & entrants & (np.asarray(was_bound, dtype=bool) | corner)
+    return out

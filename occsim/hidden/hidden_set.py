@@ -29,6 +29,7 @@ import numpy as np
 from occsim.hidden import kernels as _k
 from occsim.road.lane_graph import LaneGraph
 from occsim.odd import ODD
+from occsim.hidden.follower_duty import EgoOnLanes, bound_flags
 from occsim.hidden.shadows import ShadowArrays
 from occsim.hidden.speed_bound import max_displacement
 
@@ -252,7 +253,8 @@ class HiddenSet:
     def insert(self, shadows: ShadowArrays) -> "HiddenSet":
         """The set with more shadows added (e.g. the reach of a tracked vehicle that has just
         gone out of sight). Overlapping shadows fuse; a fused shadow keeps only anchors that
-        hold for all its members, so the new ones (which carry none) make it lose them."""
+        hold for all its members, so the new ones (which carry none) make it lose them, and
+        the new ones are unbound, so a shadow they fuse with loses its follower flag."""
         if len(shadows) == 0:
             return self
         n = len(shadows)
@@ -262,10 +264,32 @@ class HiddenSet:
         add[_k.HI] = shadows.hi
         add[_k.VHI] = np.minimum(shadows.v_hi, self.model.cap[np.asarray(shadows.lane, dtype=np.int64)])
         add[_k.OPEN] = shadows.open_rear
+        add[_k.BOUND] = _k.BOUND_NO   # vehicles that went out of sight: not known to be bound
         S = np.ascontiguousarray(np.concatenate([self.state, add], axis=1))
         merged = _k.merge(S, self.t, self.model.kernel)
         merged.setflags(write=False)
         return HiddenSet(self.model, self.t, merged)
+
+    def bind_followers(self, ego: EgoOnLanes, delay: float, held: np.ndarray | None = None) -> "HiddenSet":
+        """The set with every shadow's follower flag set for the ego's pose ``ego`` (where it
+        is certainly present, its rear and stopping point there; docs/DESIGN.md §1.2, duty
+        history): bound if on such a lane, wholly behind the rear, with the lane's entrants
+        compliant, and bound already or compliant at its corner ``(hi, v_hi)``; unbound
+        otherwise. ``delay`` [s]: the follower's reaction delay (``DangerParams.follower_delay``).
+        Applied by the tracker every tick from the ego's true pose and by the hybrid planner's
+        nodes from their planned poses; nothing else about the set changes. ``held``: if
+        given, the lanes in which the ego has stayed certainly present since the flags were
+        last set (a planning edge's intermediate poses); a flag on any other lane is dropped
+        before the update."""
+        S = self.state
+        lane = S[_k.LANE].astype(np.int64)
+        was = S[_k.BOUND] == _k.BOUND_YES
+        if held is not None:
+            was = was & np.isin(lane, np.asarray(held, dtype=np.int64))
+        flags = bound_flags(lane, S[_k.HI], S[_k.VHI], was, ego, self.model.cap, self.model.odd, float(delay))
+        out = S.copy()
+        out[_k.BOUND] = np.where(flags, _k.BOUND_YES, _k.BOUND_NO)
+        return HiddenSet(self.model, self.t, out)
 
     def copy(self) -> "HiddenSet":
         """An independent handle (the state is immutable, so nothing is copied)."""
@@ -278,8 +302,8 @@ class HiddenSet:
     def _arrays(self) -> ShadowArrays:
         S = self.state
         out = ShadowArrays(lane=S[_k.LANE].astype(np.int64), lo=S[_k.LO], hi=S[_k.HI],
-                           v_hi=S[_k.VHI], open_rear=S[_k.OPEN] > 0.5)
-        for a in (out.lane, out.open_rear):
+                           v_hi=S[_k.VHI], open_rear=S[_k.OPEN] > 0.5, bound=S[_k.BOUND] == _k.BOUND_YES)
+        for a in (out.lane, out.open_rear, out.bound):
             a.setflags(write=False)
         return out
 

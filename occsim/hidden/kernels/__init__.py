@@ -15,11 +15,11 @@ the two agree on random histories.
 
 from occsim.hidden.kernels.bounds import max_disp1, speed_bound1
 from occsim.hidden.kernels.intervals import intervals_from_mask, pack_intervals
-from occsim.hidden.kernels.layout import (A0, EPS, HI, LANE, LO, MAXA, MODEL_FIELDS, NANC, NCOL, OPEN, T0, VHI,
-                                          ModelArrays)
+from occsim.hidden.kernels.layout import (A0, BOUND, BOUND_ENTRANT, BOUND_NO, BOUND_YES, EPS, HI, LANE, LO, MAXA,
+                                          MODEL_FIELDS, NANC, NCOL, OPEN, T0, VHI, ModelArrays)
 from occsim.hidden.kernels.merge import merge
 from occsim.hidden.kernels.step import observe_step_kernel, step_kernel
 
-__all__ = ["A0", "EPS", "HI", "LANE", "LO", "MAXA", "MODEL_FIELDS", "NANC", "NCOL", "OPEN", "T0", "VHI",
-           "ModelArrays", "intervals_from_mask", "max_disp1", "merge", "observe_step_kernel", "pack_intervals",
+__all__ = ["A0", "BOUND", "BOUND_ENTRANT", "BOUND_NO", "BOUND_YES", "EPS", "HI", "LANE", "LO", "MAXA", "MODEL_FIELDS",
+           "NANC", "NCOL", "OPEN", "T0", "VHI", "ModelArrays", "intervals_from_mask", "max_disp1", "merge", "observe_step_kernel", "pack_intervals",
            "speed_bound1", "step_kernel"]

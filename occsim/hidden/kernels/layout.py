@@ -22,7 +22,16 @@ NANC = 5  # number of anchors in use
 MAXA = 4  # anchor capacity of a shadow
 T0 = 6  # first anchor time row [s]
 A0 = T0 + MAXA  # first anchor position row [m]
-NCOL = A0 + MAXA
+BOUND = A0 + MAXA  # the follower duty binds every vehicle in the shadow (docs/DESIGN.md §1.2): BOUND_*
+NCOL = BOUND + 1
+
+# values of the BOUND row. A piece that propagation has just made of entrants (vehicles that
+# entered its lane from a predecessor or from outside the graph during the step) is neutral
+# in a fusion: whether entrants are bound is the tracker's entrant test (``follower_duty``),
+# which resolves every ENTRANT piece to BOUND_YES or BOUND_NO.
+BOUND_NO = 0.0
+BOUND_ENTRANT = 0.5
+BOUND_YES = 1.0
 
 EPS = 1e-9  # [m] tolerance for "this piece touches the lane end"
 SLACK = 8  # spare columns allocated beyond the expected count (growth is by doubling)

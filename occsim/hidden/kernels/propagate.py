@@ -8,12 +8,15 @@ from numba import njit
 
 from occsim.hidden.kernels.bounds import max_disp1
 from occsim.hidden.kernels.columns import grow, head
-from occsim.hidden.kernels.layout import A0, HI, LANE, LO, NANC, NCOL, OPEN, SLACK, STACK_CAP, VHI
+from occsim.hidden.kernels.layout import (A0, BOUND, BOUND_ENTRANT, HI, LANE, LO, NANC, NCOL, OPEN, SLACK, STACK_CAP,
+                                          VHI)
 
 
 @njit(cache=True)
 def propagate(S, dt, g):
-    """``S`` ``dt`` [s] later on the model ``g`` (``ModelArrays``), unsorted and unfused."""
+    """``S`` ``dt`` [s] later on the model ``g`` (``ModelArrays``), unsorted and unfused. A
+    shadow keeps its follower flag (BOUND); the pieces it sends into successor lanes and the
+    outside's pieces at the sources are entrants (BOUND_ENTRANT)."""
     length, cap, capd, src, succ_off, succ = g.length, g.cap, g.capd, g.src, g.succ_off, g.succ
     a_max = g.a_max
     n0, K = S.shape[1], length.shape[0]
@@ -34,6 +37,7 @@ def propagate(S, dt, g):
             for c in range(NCOL):
                 row[c] = 0.0
             row[LANE], row[VHI], row[OPEN] = j, cap[j], 1.0
+            row[BOUND] = BOUND_ENTRANT   # what comes in from outside is made of entrants
         lane = int(row[LANE])
         v0 = row[VHI]
         nh = row[HI] + max_disp1(v0, dt, a_max, capd[lane])
@@ -61,6 +65,7 @@ def propagate(S, dt, g):
                 out[c, m] = row[c]
             out[LANE, m], out[LO, m], out[HI, m] = j, 0.0, min(reach, length[j])
             out[VHI, m], out[OPEN, m] = min(v1, cap[j]), 0.0
+            out[BOUND, m] = BOUND_ENTRANT   # vehicles that have just entered lane j
             for q in range(int(row[NANC])):
                 out[A0 + q, m] = row[A0 + q] - off
             m += 1

@@ -21,7 +21,7 @@ from occsim.game.observed import Observed
 from occsim.hidden.shadows import ShadowArrays
 
 _NO_SHADOWS = KC.KernelShadows(lane=np.zeros(0, dtype=np.int64), lo=np.zeros(0), hi=np.zeros(0), v_hi=np.zeros(0),
-                               open_rear=np.zeros(0, dtype=np.bool_))
+                               open_rear=np.zeros(0, dtype=np.bool_), bound=np.zeros(0, dtype=np.bool_))
 
 
 def _shadow_arrays(shadows: ShadowArrays | None) -> KC.KernelShadows:
@@ -31,7 +31,8 @@ def _shadow_arrays(shadows: ShadowArrays | None) -> KC.KernelShadows:
                             lo=np.ascontiguousarray(shadows.lo, dtype=np.float64),
                             hi=np.ascontiguousarray(shadows.hi, dtype=np.float64),
                             v_hi=np.ascontiguousarray(shadows.v_hi, dtype=np.float64),
-                            open_rear=np.ascontiguousarray(shadows.open_rear, dtype=np.bool_))
+                            open_rear=np.ascontiguousarray(shadows.open_rear, dtype=np.bool_),
+                            bound=np.ascontiguousarray(shadows.bound, dtype=np.bool_))
 
 
 def plan_safe(ego: EgoState, shadows: ShadowArrays | None, observed: Observed | None, ctx: GameContext) -> bool:

@@ -38,6 +38,11 @@ cutting from each box the rears whose body would overlap an observed one (``trim
 After the rollout the ego stands still in Ω for ever: any pursuer not yet past its final
 occupancy can still drive into it and counts, except a follower braking behind it.
 
+Duty history (docs/DESIGN.md §1.2). A box of a bound shadow (``ShadowArrays.bound``: its
+vehicles have obeyed the follower rule since a tick at which they could still honour it, and
+so will its lane's later entrants) cannot catch a rollout that keeps the ego certainly present
+in the box's lane at every step and in its final pose; any other rollout is tested as above.
+
 ``danger_reference.box_danger_reference`` re-implements the test step by step in plain Python for
 the agreement test with the kernel.
 """
@@ -195,9 +200,10 @@ def danger_zone(ego: EgoState, observed, ctx, lane: int, rear, speed, length: fl
 
 
 def box_danger(ctx, r: int, lane: int, p_lo: float, p_hi: float, v_lo: float, v_hi: float,
-               length: float, shield: Shield | None = None) -> bool:
+               length: float, shield: Shield | None = None, bound: bool = False) -> bool:
     """The kernel's box test for rollout r of the family last computed by ``rollout_occupancy``
-    (the workspace of ``ctx`` holds it): can some pursuer of the box catch the rollout?"""
+    (the workspace of ``ctx`` holds it): can some pursuer of the box catch the rollout?
+    ``bound``: the box's vehicles are bound followers (docs/DESIGN.md §1.2, duty history)."""
     sh = NO_SHIELD if shield is None else (float(shield.front), float(shield.speed), float(shield.lane_end))
     box = (float(p_lo), float(p_hi), float(v_lo), float(v_hi), float(length))
-    return bool(box_danger_kernel(ctx.kernel, ctx.work, int(r), int(lane), box, sh))
+    return bool(box_danger_kernel(ctx.kernel, ctx.work, int(r), int(lane), box, sh, bool(bound)))

@@ -42,9 +42,15 @@ def _follow(u, tau, a, d, V, delay):
 
 
 def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: float, p_hi: float,
-                         v_lo: float, v_hi: float, length: float, shield: Shield | None = None) -> bool:
+                         v_lo: float, v_hi: float, length: float, shield: Shield | None = None,
+                         bound: bool = False) -> bool:
     """Plain-Python version of the kernel's box test for rollout r (same model, written as
-    'enumerate paths, then walk the steps with a per-lane follower record')."""
+    'enumerate paths, then walk the steps with a per-lane follower record'). ``bound``: the
+    box's vehicles are bound followers (docs/DESIGN.md §1.2, duty history), who cannot catch a
+    rollout along which the ego never stops being certainly in their own-direction lane."""
+    if bound and ctx.lane_slot[lane] >= 0 and int(occ.n_steps[r]) > 0 \
+            and all(occ.present[r, lane, n] for n in range(int(occ.n_steps[r]))):
+        return False
     dt, a, d = ctx.manoeuvres.dt, ctx.odd.a_max, ctx.odd.d_max
     delay = ctx.danger.follower_delay
     nf = int(occ.n_steps[r]) - 1

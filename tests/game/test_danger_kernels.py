@@ -56,10 +56,14 @@ def _random_shield(rng, ctx, k, box):
 
 
 def test_kernel_agrees_with_reference():
-    """Same verdict on >= 3000 random (ego state, rollout, lane, box, shield) cases in all
-    scenes, and the shield changes the verdict in some of them."""
+    """Same verdict on >= 3000 random (ego state, rollout, lane, box, shield, bound) cases in
+    all scenes; the shield changes the verdict in some of them, and so does the follower flag
+    (a third of the boxes are bound: docs/DESIGN.md §1.2, duty history). A bound box is tested
+    as an unbound one by every rollout along which the ego is not certainly present in the
+    box's own-direction lane at some step or in its final pose."""
     rng = np.random.default_rng(21)
-    n = n_danger = n_shielded = 0
+    flags = np.random.default_rng(23)   # its own stream: the boxes drawn stay those of rng 21
+    n = n_danger = n_shielded = n_bound_freed = n_bound_as_unbound = 0
     for scene in ("summit", "junction", "overtake"):
         for ctx, ego, obs in _states(rng, scene, 30):
             ro, occ = rollout_occupancy(ego, obs, ctx)
@@ -68,15 +72,23 @@ def test_kernel_agrees_with_reference():
                     k = _random_lane(rng, ctx, occ, m)
                     box = _random_box(rng, ctx, k, occ, m)
                     shield = _random_shield(rng, ctx, k, box)
-                    fast = box_danger(ctx, m, k, *box, L_MIN, shield)
-                    ref = box_danger_reference(ctx, occ, m, k, *box, L_MIN, shield)
-                    assert fast == ref, (scene, ego, m, k, box, shield)
+                    bound = bool(flags.random() < 1 / 3)
+                    fast = box_danger(ctx, m, k, *box, L_MIN, shield, bound)
+                    ref = box_danger_reference(ctx, occ, m, k, *box, L_MIN, shield, bound)
+                    assert fast == ref, (scene, ego, m, k, box, shield, bound)
                     n += 1
                     n_danger += fast
                     if shield is not None and not fast:
                         n_shielded += box_danger(ctx, m, k, *box, L_MIN)
+                    if bound and not fast:
+                        n_bound_freed += box_danger(ctx, m, k, *box, L_MIN, shield)
+                    held = ctx.lane_slot[k] >= 0 and bool(occ.present[m, k, :int(occ.n_steps[m])].all())
+                    if bound and not held:
+                        assert fast == box_danger(ctx, m, k, *box, L_MIN, shield), (scene, ego, m, k, box)
+                        n_bound_as_unbound += 1
     assert n >= 3000 and n_danger >= 150 and n - n_danger >= 150, n_danger
     assert n_shielded >= 5, n_shielded  # (tests/game/test_shield.py samples where it matters)
+    assert n_bound_freed >= 20 and n_bound_as_unbound >= 200, (n_bound_freed, n_bound_as_unbound)
 
 
 def test_box_is_dangerous_when_any_state_inside_is():

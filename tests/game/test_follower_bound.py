@@ -1,8 +1,7 @@
 """The follower duty with a history (docs/DESIGN.md §1.2, duty history; issue 19's
 ``summit_obstacle`` after the car is seen): what the danger test does today with a follower
 box behind a stopped ego on the blind summit, what it must keep doing for a box the ego has
-just cut in ahead of, and (an expected failure, strict) what it should do for a box bound since an earlier
-tick."""
+just cut in ahead of, and what it does for a box bound since an earlier tick."""
 
 import numpy as np
 import pytest
@@ -71,9 +70,6 @@ def test_box_the_ego_just_cut_in_ahead_of_is_rejected():
     assert plan_safe(STOPPED, _box_behind(ctx, 5.0, 5.0), None, ctx)
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError,
-                   reason="issue 19: the hidden set carries no duty history yet (ShadowArrays has no "
-                          "`bound`); docs/DESIGN.md §1.2 describes what is to be built")
 def test_stopped_ego_accepts_a_box_bound_since_an_earlier_tick():
     """``summit_obstacle`` after the car is seen: the ego stands 20 m ahead of the hidden part
     behind the crest, whose speed bound is still the lane's 30 m/s. Every vehicle in it has
@@ -87,3 +83,39 @@ def test_stopped_ego_accepts_a_box_bound_since_an_earlier_tick():
     bound = ShadowArrays(lane=plain.lane, lo=plain.lo, hi=plain.hi, v_hi=plain.v_hi,
                          open_rear=np.array([True]), bound=np.array([True]))
     assert plan_safe(STOPPED, bound, None, ctx)
+
+
+def test_flag_is_set_from_the_ego_pose_and_clears_when_the_ego_leaves_its_lane():
+    """The game's side of the duty history (``game/follower_binding.py``) on the summit: the
+    ego stopped at 300 on E0_0 is certainly present there, with a rear bound at most 0.5 m +
+    a grid cell behind its true rear and never ahead of it. A 30 m/s shadow ending 80 m
+    behind it is bound (3 + 56.25 m needed); one ending 20 m behind only if it was bound
+    already. With the ego on the opposite lane (at l = 3.2 m, a pose it passes through when
+    it leaves the lane) the flag clears, for the set at that pose and for a planning edge
+    through it, and back in its lane the close shadow is not bound again."""
+    from occsim.game.follower_binding import bind_followers, ego_on_lanes
+    from occsim.hidden import kernels as K
+    from occsim.hidden.hidden_set import HiddenModel, HiddenSet
+
+    ctx = context("summit")
+    k = ctx.graph.index("E0_0")
+    on = ego_on_lanes(STOPPED, [k, ctx.graph.index("-E0_0")], ctx)
+    assert on.lane.tolist() == [k]
+    assert REAR - 0.5 - ctx.grid.ds <= on.rear[0] <= REAR and on.stop[0] == on.rear[0]
+    S = np.zeros((K.NCOL, 2))
+    S[K.LANE], S[K.LO], S[K.HI], S[K.VHI] = k, [0.0, REAR - 120.0], [REAR - 130.0, REAR - 20.0], V_CAP
+    model = HiddenModel.of(ctx.graph, ctx.odd)
+    fresh = HiddenSet(model, 0.0, S)
+    assert bind_followers(fresh, STOPPED, ctx).as_arrays().bound.tolist() == [True, False]
+    S2 = S.copy()
+    S2[K.BOUND] = K.BOUND_YES
+    held = HiddenSet(model, 0.0, S2)
+    assert bind_followers(held, STOPPED, ctx).as_arrays().bound.tolist() == [True, True]
+    away = EgoState(S_EGO, 3.2, 0.0, 0.0)
+    assert ego_on_lanes(away, [k], ctx).lane.tolist() == []
+    left = bind_followers(held, away, ctx)
+    assert left.as_arrays().bound.tolist() == [False, False]
+    assert bind_followers(left, STOPPED, ctx).as_arrays().bound.tolist() == [True, False]
+    # a planning edge that passes through the opposite lane drops the flags it held
+    assert bind_followers(held, STOPPED, ctx, between=[away]).as_arrays().bound.tolist() == [True, False]
+    assert bind_followers(held, STOPPED, ctx, between=[STOPPED]).as_arrays().bound.tolist() == [True, True]

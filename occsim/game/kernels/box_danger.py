@@ -8,6 +8,12 @@ pursuer of the box behind it, the follower rule applies: contact there needs the
 fastest, foremost follower braking from the start of the episode (or of a later entrant
 braking from the lane start) to reach the ego's rear. The rule's state per path lane is the
 record W.EP (rows EP_*).
+
+A *bound* box (its vehicles, and the later entrants into its lane, have been bound by the
+follower duty since an earlier tick: docs/DESIGN.md §1.2, duty history) cannot catch a rollout
+that keeps the ego certainly present in the box's lane at every step and in its final pose:
+its followers stay behind the ego's true rear, so no lane beyond it is reachable either.
+Every other rollout is tested as an unbound box would be.
 """
 
 from __future__ import annotations
@@ -26,8 +32,11 @@ INF = np.inf
 
 
 @njit(cache=True)
-def box_danger(C, W, r, k0, box, shield):
-    """Some pursuer of the box on lane k0 can touch rollout r along some path."""
+def box_danger(C, W, r, k0, box, shield, bound):
+    """Some pursuer of the box on lane k0 can touch rollout r along some path. ``bound``: the
+    box's vehicles are bound followers (``held_in_lane`` then decides first)."""
+    if bound and held_in_lane(C, W, r, k0):
+        return False
     for pth in range(C.lane_path0[k0], C.lane_path0[k0 + 1]):
         if box_danger_path(C, W, r, pth, box, shield):
             return True
@@ -53,6 +62,21 @@ def box_danger_path(C, W, r, pth, box, shield):
     if n_last < nf:
         return False
     return caught_when_stopped(C, W, r, pth, box, shield, V, nf)
+
+
+@njit(cache=True, inline="always")
+def held_in_lane(C, W, r, k):
+    """Is the ego certainly present in own-direction lane k at every step of rollout r and in
+    its final pose (where it then stays)?"""
+    if C.lane_slot[k] < 0:
+        return False
+    ns = W.mi[r, MI_N_STEPS]
+    if ns < 1:
+        return False
+    for n in range(ns):
+        if W.OCC_PRES[r, k, n] != 1:
+            return False
+    return True
 
 
 @njit(cache=True, inline="always")

@@ -30,8 +30,8 @@ KernelArrays = namedtuple("KernelArrays", CONTEXT_FIELDS)
 WorkArrays = namedtuple("WorkArrays", WORK_FIELDS)
 KernelObserved = namedtuple("KernelObserved", ["lane", "s", "v", "length", "width", "x", "y", "yaw", "dt"])
 # the shadows as the kernels take them (``closed_loop._shadow_arrays``): lane index, rear-most
-# and front-most arc length [m], speed bound [m/s], open rear (per shadow)
-KernelShadows = namedtuple("KernelShadows", ["lane", "lo", "hi", "v_hi", "open_rear"])
+# and front-most arc length [m], speed bound [m/s], open rear, bound followers (per shadow)
+KernelShadows = namedtuple("KernelShadows", ["lane", "lo", "hi", "v_hi", "open_rear", "bound"])
 
 
 @structref.register

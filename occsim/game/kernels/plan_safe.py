@@ -20,7 +20,8 @@ from occsim.game.kernels.rollout import rollout_kernel, rollout_prepare, rollout
 def shadow_boxes(C, shadows, i, out):
     """The pursuer boxes (rows of BOX_* columns) of shadow i into out; their count. A shadow
     shorter than l_min holds none; an open rear adds the vehicles that may still enter: fronts
-    up to the open-rear window behind the lane start at any legal speed."""
+    up to the open-rear window behind the lane start at any legal speed. Both carry the
+    shadow's follower flag (``shadows.bound[i]``, read by the caller)."""
     lo = shadows.lo[i]
     hi = shadows.hi[i]
     plen = C.fp[P_L_MIN]
@@ -42,7 +43,7 @@ def shadow_boxes(C, shadows, i, out):
 
 
 @njit(cache=True, inline="always")
-def escaped_by_some(C, o, W, occ_done, n_roll, k0, box, shield):
+def escaped_by_some(C, o, W, occ_done, n_roll, k0, box, shield, bound):
     """Does some feasible rollout escape every pursuer of the box? The one that escaped the
     last box is tried first; a manoeuvre is rolled out (if pending) and its occupancy computed
     (``occ_done[r]``) the first time a box is tested against it."""
@@ -51,7 +52,7 @@ def escaped_by_some(C, o, W, occ_done, n_roll, k0, box, shield):
         if occ_done[last] == 0:
             occupancy_of_rollout(C, W, last)
             occ_done[last] = 1
-        if not box_danger(C, W, last, k0, box, shield):
+        if not box_danger(C, W, last, k0, box, shield, bound):
             return True
     for r in range(n_roll):
         if r == last or rollout_status(C, o, W, r) != ST_FEASIBLE:
@@ -59,14 +60,14 @@ def escaped_by_some(C, o, W, occ_done, n_roll, k0, box, shield):
         if occ_done[r] == 0:
             occupancy_of_rollout(C, W, r)
             occ_done[r] = 1
-        if not box_danger(C, W, r, k0, box, shield):
+        if not box_danger(C, W, r, k0, box, shield, bound):
             W.last_good[0] = r
             return True
     return False
 
 
 @njit(cache=True, inline="always")
-def corner_unescaped(C, W, n_roll, k0, box, shield):
+def corner_unescaped(C, W, n_roll, k0, box, shield, bound):
     """Is some corner state of the box escaped by no rollout rolled out so far? If so, neither
     is any part of the box holding it (a box is dangerous when any state inside is)."""
     b0, b1, c0, c1, plen = box
@@ -75,7 +76,8 @@ def corner_unescaped(C, W, n_roll, k0, box, shield):
         vc = c0 if q % 2 == 0 else c1
         escaped = False
         for r in range(n_roll):
-            if W.mi[r, MI_STATUS] == ST_FEASIBLE and not box_danger(C, W, r, k0, (pc, pc, vc, vc, plen), shield):
+            if W.mi[r, MI_STATUS] == ST_FEASIBLE and not box_danger(C, W, r, k0, (pc, pc, vc, vc, plen), shield,
+                                                                         bound):
                 escaped = True
                 break
         if not escaped:
@@ -84,14 +86,15 @@ def corner_unescaped(C, W, n_roll, k0, box, shield):
 
 
 @njit(cache=True)
-def shadow_covered(C, o, W, occ_done, n_roll, k0, box, budget, shield, corners):
+def shadow_covered(C, o, W, occ_done, n_roll, k0, box, budget, shield, corners, bound):
     """Is every pursuer state of the box (a row of BOX_* columns, on lane k0, behind
     ``shield``) escaped by some feasible rollout? Boxes no single rollout escapes are bisected
     (position or speed) down to a depth and size limit on the stack W.STK. Returns (covered,
     remaining box budget). Most boxes are escaped by the rollout that escaped the last one,
     so most manoeuvres are never rolled out (``escaped_by_some``). ``corners``: answer False
     at once when a corner state of the whole box is escaped by no rollout (the bisection
-    could only end in False then)."""
+    could only end in False then). ``bound``: the box's vehicles are bound followers
+    (``box_danger``)."""
     fp = C.fp
     plen = fp[P_L_MIN]
     stk = W.STK
@@ -111,10 +114,10 @@ def shadow_covered(C, o, W, occ_done, n_roll, k0, box, budget, shield, corners):
         budget -= 1
         if budget < 0:
             return False, budget
-        if escaped_by_some(C, o, W, occ_done, n_roll, k0, (b0, b1, c0, c1, plen), shield):
+        if escaped_by_some(C, o, W, occ_done, n_roll, k0, (b0, b1, c0, c1, plen), shield, bound):
             continue
         # before bisecting the whole box: the bisection could only end in False
-        if corners and depth == 0 and corner_unescaped(C, W, n_roll, k0, (b0, b1, c0, c1, plen), shield):
+        if corners and depth == 0 and corner_unescaped(C, W, n_roll, k0, (b0, b1, c0, c1, plen), shield, bound):
             return False, budget
         dp = b1 - b0
         dv = c1 - c0
@@ -188,7 +191,7 @@ def plan_safe_kernel(C, o, shadows, ego, W, reference):
                 continue
             shield = shield_of(C, o, sh_lane[i], boxes[b, BOX_P_LO], C.fp[P_D_OBS])
             ok, budget = shadow_covered(C, o, W, occ_done, n_roll, sh_lane[i], boxes[b], budget, shield,
-                                        not reference)
+                                        not reference, shadows.bound[i])
             if not ok:
                 return False
     return True
@@ -229,7 +232,7 @@ def closed_loop_kernel(C, o, shadows, ego, pursuer, W, escapes, covers):
         covers[r] = 0
         if W.mi[r, MI_STATUS] != ST_FEASIBLE:
             continue
-        if pk < 0 or not box_danger(C, W, r, pk, (p_rear, p_rear, p_v, p_v, p_len), NO_SHIELD):
+        if pk < 0 or not box_danger(C, W, r, pk, (p_rear, p_rear, p_v, p_v, p_len), NO_SHIELD, False):
             escapes[r] = 1
         for i in range(n_sh):
             nb = shadow_boxes(C, shadows, i, boxes)
@@ -239,7 +242,7 @@ def closed_loop_kernel(C, o, shadows, ego, pursuer, W, escapes, covers):
                     continue
                 shield = shield_of(C, o, sh_lane[i], boxes[b, BOX_P_LO], C.fp[P_D_OBS])
                 box = (boxes[b, BOX_P_LO], boxes[b, BOX_P_HI], boxes[b, BOX_V_LO], boxes[b, BOX_V_HI], plen)
-                if not box_danger(C, W, r, sh_lane[i], box, shield):
+                if not box_danger(C, W, r, sh_lane[i], box, shield, shadows.bound[i]):
                     covers[r] += 1
     return n_roll
 
@@ -253,5 +256,5 @@ def point_danger_kernel(C, o, W, n_roll, k, rear, speed, plen, out):
             if W.mi[r, MI_STATUS] != ST_FEASIBLE:
                 out[r, i] = 1
             else:
-                caught = box_danger(C, W, r, k, (rear[i], rear[i], speed[i], speed[i], plen), shield)
+                caught = box_danger(C, W, r, k, (rear[i], rear[i], speed[i], speed[i], plen), shield, False)
                 out[r, i] = 1 if caught else 0

@@ -1,0 +1,70 @@
+"""Where the ego's follower duty can hold, at one pose of the ego: the game's side of the
+hidden set's duty history (docs/DESIGN.md §1.2).
+
+The hidden set decides which shadows are bound (``HiddenSet.bind_followers``,
+``hidden/follower_duty.py: bound_flags``); it needs to know on which lanes the ego is
+certainly present and where its rear and stopping point are there. Both come from the same
+occupancy tables the danger test reads (``game/occupancy.py``), so the tracker, the planner's
+nodes and the danger test agree on presence:
+
+- *presence*: the table cell of the pose says the ego is certainly in the lane (own-direction
+  lanes only: the duty binds followers in the ego's own direction);
+- *rear*: the lowest lane arc length the cell's footprints may touch, at most the ego's true
+  rear (the cell's inflation is its only cost);
+- *stopping point*: that rear plus ``v_lon^2 / (2 |a_lon_min|)``, the ego's braking distance
+  along the route (exact on lanes parallel to the route, which own-direction lanes are).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from occsim.game.context import GameContext
+from occsim.game.ego import EgoState
+from occsim.hidden.follower_duty import EgoOnLanes, ego_stopping_point
+from occsim.hidden.hidden_set import HiddenSet
+
+
+def ego_on_lanes(ego: EgoState, lanes, ctx: GameContext) -> EgoOnLanes:
+    """The lanes among ``lanes`` (indices into ``ctx.graph``) in which the ego at ``ego`` is
+    certainly present, with its rear and stopping point on each (lower bounds) [m]."""
+    brake = abs(float(ctx.limits.a_lon_min))
+    psi = math.atan2(ego.v_lat, ego.v_lon) if ego.v_lon > 0 or ego.v_lat != 0 else 0.0
+    try:
+        ctx.grid.cell(ego.s, ego.l, psi)
+    except ValueError:
+        return EgoOnLanes.nowhere(brake)
+    ks, rears = [], []
+    for k in sorted({int(k) for k in lanes}):
+        if ctx.lane_slot[k] < 0 or not ctx.tables.present(k, ego.s, ego.l, psi):
+            continue
+        iv = ctx.tables.interval(k, ego.s, ego.l, psi)
+        if iv is None:
+            continue
+        ks.append(k)
+        rears.append(iv[0])
+    rear = np.array(rears, dtype=float)
+    stop = np.array([ego_stopping_point(e, max(float(ego.v_lon), 0.0), brake) for e in rears], dtype=float)
+    return EgoOnLanes(lane=np.array(ks, dtype=np.int64), rear=rear, stop=stop, ego_brake=brake)
+
+
+def bind_followers(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) -> HiddenSet:
+    """``hidden`` with its follower flags set for the ego at ``ego`` (the tracker's update at
+    the ego's true pose, a planner node's at its planned pose). ``between``: the ego's poses
+    since the flags were last set (a planning edge's 0.1 s states before its end, as
+    ``EgoState``); a flag survives only on a lane the ego is certainly present in at all of
+    them (the duty ends when the ego leaves the lane)."""
+    if len(hidden) == 0:
+        return hidden
+    sh = hidden.as_arrays()
+    held = None
+    if len(between) and sh.bound.any():
+        lanes = {int(k) for k in sh.lane[sh.bound]}
+        for state in between:
+            lanes &= {int(k) for k in ego_on_lanes(state, lanes, ctx).lane}
+            if not lanes:
+                break
+        held = np.array(sorted(lanes), dtype=np.int64)
+    return hidden.bind_followers(ego_on_lanes(ego, sh.lane, ctx), ctx.danger.follower_delay, held)

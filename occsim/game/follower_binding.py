@@ -33,21 +33,25 @@ def ego_on_lanes(ego: EgoState, lanes, ctx: GameContext) -> EgoOnLanes:
     brake = abs(float(ctx.limits.a_lon_min))
     psi = math.atan2(ego.v_lat, ego.v_lon) if ego.v_lon > 0 or ego.v_lat != 0 else 0.0
     try:
-        ctx.grid.cell(ego.s, ego.l, psi)
+        i, j, p = ctx.grid.cell(ego.s, ego.l, psi)
     except ValueError:
         return EgoOnLanes.nowhere(brake)
+    tb = ctx.tables
     ks, rears = [], []
-    for k in sorted({int(k) for k in lanes}):
-        if ctx.lane_slot[k] < 0 or not ctx.tables.present(k, ego.s, ego.l, psi):
+    for k in sorted(set(np.asarray(lanes, dtype=np.int64).tolist())):
+        # the tables' cell lookups (OccupancyTables.present / interval) on the one cell
+        if ctx.lane_slot[k] < 0 or tb.nw[k] == 0 or not tb.i0[k] <= i < tb.i0[k] + tb.nw[k]:
             continue
-        iv = ctx.tables.interval(k, ego.s, ego.l, psi)
-        if iv is None:
+        row = int(tb.off[k] + i - tb.i0[k])
+        lo = float(tb.LO[0, row, j, p])
+        if not tb.PRES[0, row, j, p] or lo > tb.HI[0, row, j, p]:
             continue
         ks.append(k)
-        rears.append(iv[0])
-    rear = np.array(rears, dtype=float)
-    stop = np.array([ego_stopping_point(e, max(float(ego.v_lon), 0.0), brake) for e in rears], dtype=float)
-    return EgoOnLanes(lane=np.array(ks, dtype=np.int64), rear=rear, stop=stop, ego_brake=brake)
+        rears.append(lo)
+    v = max(float(ego.v_lon), 0.0)
+    stop = [ego_stopping_point(e, v, brake) for e in rears]
+    return EgoOnLanes(lane=np.array(ks, dtype=np.int64), rear=np.array(rears, dtype=float),
+                      stop=np.array(stop, dtype=float), ego_brake=brake)
 
 
 def bind_followers(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) -> HiddenSet:
@@ -61,9 +65,9 @@ def bind_followers(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=(
     sh = hidden.as_arrays()
     held = None
     if len(between) and sh.bound.any():
-        lanes = {int(k) for k in sh.lane[sh.bound]}
+        lanes = set(sh.lane[sh.bound].tolist())
         for state in between:
-            lanes &= {int(k) for k in ego_on_lanes(state, lanes, ctx).lane}
+            lanes &= set(ego_on_lanes(state, sorted(lanes), ctx).lane.tolist())
             if not lanes:
                 break
         held = np.array(sorted(lanes), dtype=np.int64)

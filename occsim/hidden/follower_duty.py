@@ -70,22 +70,6 @@ def duty_compliant(front: float, speed: float, ego_rear: float, ego_speed: float
     return stop <= ego_stopping_point(ego_rear, ego_speed, ego_brake)
 
 
-def follower_stopping_points(front: np.ndarray, speed: np.ndarray, odd: ODD, delay: float,
-                             v_cap: np.ndarray) -> np.ndarray:
-    """``follower_stopping_point`` elementwise over arrays [m] (fronts [m], speeds and caps
-    [m/s])."""
-    front, speed, v_cap = np.broadcast_arrays(np.asarray(front, float), np.asarray(speed, float),
-                                              np.asarray(v_cap, float))
-    below = speed < v_cap
-    t_cap = np.where(below, np.minimum((v_cap - speed) / odd.a_max, delay), 0.0)
-    # accelerating up to the cap (or for the whole delay), then at the cap; at or above the
-    # cap the whole delay at the current speed
-    run = np.where(below, speed * t_cap + 0.5 * odd.a_max * t_cap * t_cap + v_cap * (delay - t_cap),
-                   speed * delay)
-    u1 = np.where(below, speed + odd.a_max * t_cap, speed)
-    return front + run + u1 * u1 / (2.0 * odd.d_max)
-
-
 @dataclass(frozen=True)
 class EgoOnLanes:
     """Where the ego's follower duty can hold at one pose: the lanes it is certainly present
@@ -119,20 +103,26 @@ def bound_flags(lane: np.ndarray, hi: np.ndarray, v_hi: np.ndarray, was_bound: n
     ``cap[lane]`` [m/s]) and which was bound already (``was_bound``) or whose corner state
     (``hi``, ``v_hi`` [m/s]) is compliant (``duty_compliant``: stops no farther than the ego's
     stopping point after the reaction ``delay`` [s]). False for every other shadow, and for
-    all of them when ``d_max`` exceeds the ego's braking (the duty could not protect it)."""
-    lane = np.asarray(lane, dtype=np.int64)
-    out = np.zeros(lane.shape[0], dtype=bool)
-    if lane.shape[0] == 0 or ego.lane.shape[0] == 0 or odd.d_max > ego.ego_brake:
+    all of them when ``d_max`` exceeds the ego's braking (the duty could not protect it).
+    (A loop over plain floats: a planner calls it for every search node, on a few shadows.)"""
+    n = len(lane)
+    out = np.zeros(n, dtype=bool)
+    if n == 0 or len(ego.lane) == 0 or odd.d_max > ego.ego_brake:
         return out
-    where = {int(k): m for m, k in enumerate(ego.lane)}
-    m = np.array([where.get(int(k), -1) for k in lane], dtype=np.int64)
-    on = m >= 0
-    if not on.any():
-        return out
-    mi = np.where(on, m, 0)
-    rear, stop = ego.rear[mi], ego.stop[mi]
-    v_cap = np.asarray(cap, dtype=float)[lane]
-    entrants = follower_stopping_points(np.zeros(lane.shape[0]), v_cap, odd, delay, v_cap) <= stop
-    corner = follower_stopping_points(hi, v_hi, odd, delay, v_cap) <= stop
-    out[:] = on & (np.asarray(hi) <= rear) & entrants & (np.asarray(was_bound, dtype=bool) | corner)
+    where = {k: m for m, k in enumerate(np.asarray(ego.lane).tolist())}
+    rears, stops = np.asarray(ego.rear, float).tolist(), np.asarray(ego.stop, float).tolist()
+    lanes, his, vs = np.asarray(lane).tolist(), np.asarray(hi, float).tolist(), np.asarray(v_hi, float).tolist()
+    was = np.asarray(was_bound, dtype=bool).tolist()
+    entrants: dict[int, bool] = {}
+    for i in range(n):
+        m = where.get(lanes[i])
+        if m is None or his[i] > rears[m]:
+            continue
+        stop = stops[m]
+        v_cap = float(cap[lanes[i]])
+        ok = entrants.get(m)
+        if ok is None:
+            ok = entrants[m] = follower_stopping_point(0.0, v_cap, odd, delay, v_cap) <= stop
+        if ok and (was[i] or follower_stopping_point(his[i], vs[i], odd, delay, v_cap) <= stop):
+            out[i] = True
     return out

@@ -285,7 +285,8 @@ class HiddenSet:
         lane = S[_k.LANE].astype(np.int64)
         was = S[_k.BOUND] == _k.BOUND_YES
         if held is not None:
-            was = was & np.isin(lane, np.asarray(held, dtype=np.int64))
+            keep = set(np.asarray(held, dtype=np.int64).tolist())
+            was = was & np.array([k in keep for k in lane.tolist()], dtype=bool)
         flags = bound_flags(lane, S[_k.HI], S[_k.VHI], was, ego, self.model.cap, self.model.odd, float(delay))
         out = S.copy()
         out[_k.BOUND] = np.where(flags, _k.BOUND_YES, _k.BOUND_NO)

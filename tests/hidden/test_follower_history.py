@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 
 from occsim.hidden import kernels as K
-from occsim.hidden.follower_duty import (EgoOnLanes, bound_flags, ego_stopping_point, follower_stopping_point,
-                                         follower_stopping_points)
+from occsim.hidden.follower_duty import EgoOnLanes, bound_flags, ego_stopping_point, follower_stopping_point
 from occsim.hidden.hidden_set import HiddenModel, HiddenSet, VisibleIntervals
 from occsim.hidden.shadows import ShadowArrays
 from occsim.odd import ODD
@@ -107,13 +106,6 @@ def test_cuts_speed_bounds_and_propagation_keep_the_flag_fusions_with_unbound_an
                      open_rear=np.zeros(1, bool), bound=np.zeros(2, bool))
 
 
-def test_elementwise_stopping_points_match_the_scalar_ones():
-    rng = np.random.default_rng(5)
-    f, u, cap = rng.uniform(-50, 0, 500), rng.uniform(0, 35, 500), rng.choice([13.9, 30.0], 500)
-    ref = [follower_stopping_point(a, b, ODD0, DELAY, c) for a, b, c in zip(f, u, cap)]
-    np.testing.assert_allclose(follower_stopping_points(f, u, ODD0, DELAY, cap), ref, rtol=0, atol=1e-12)
-
-
 V = 30.0   # the simulated lane's top speed [m/s]
 
 
@@ -144,7 +136,7 @@ def test_bound_followers_never_touch_an_ego_that_stays_in_its_lane():
     ego_v = rng.uniform(0.0, V, size=n)
     stop0 = ego_stopping_point(ego_x, ego_v, BRAKE)
     v_hi = rng.uniform(0.0, V, size=n)
-    reach = follower_stopping_points(np.zeros(n), v_hi, ODD0, DELAY, np.full(n, V))
+    reach = np.array([follower_stopping_point(0.0, u, ODD0, DELAY, V) for u in v_hi])
     short = np.where(rng.random(n) < 0.5, rng.uniform(0.0, 0.3, size=n), -rng.uniform(0.0, 3.0, size=n))
     hi = np.minimum(ego_x, stop0 - reach) - short
     lo = hi - rng.uniform(3.0, 60.0, size=n)

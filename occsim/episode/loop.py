@@ -20,6 +20,7 @@ from occsim.episode.setup import EpisodeContext
 from occsim.episode.timing import EpisodeTimings, StageClock
 from occsim.episode.trace import TraceRow, trace_frame
 from occsim.game.ego import EgoState
+from occsim.game.follower_binding import bind_followers
 from occsim.game.signals import SignalObeyer, signal_state
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.base import Decision, Observation, Planner, PlannerKind
@@ -160,6 +161,8 @@ class _Episode:
         self.tracker = ObservationTracker(ctx.sensing, ctx.net)
         self.frame: SensorFrame = sense(ctx.sensing, self.snap)
         self.hidden = HiddenSet.initial(ctx.sensing.graph, self.frame.cleared, self.snap.t, sc.odd)
+        # the follower flags from the ego's true pose, every tick (docs/DESIGN.md §1.2, duty history)
+        self.hidden = bind_followers(self.hidden, self.state, ctx.planning.game)
         # a pursuer present from t = 0 is admissible wherever it is: nothing was known before
         self.admissible: dict[int, bool] = {i: True for i in harness.spawn_states}
         self.mode = "open_loop"
@@ -287,6 +290,7 @@ class _Episode:
             self.hidden = before.observe(self.frame.cleared)
         else:
             self.hidden = self.hidden.step(dt, self.frame.cleared)
+        self.hidden = bind_followers(self.hidden, self.state, self.ctx.planning.game)
         clock.lap("hidden_set", t)
 
     def _next_signal(self, s_front: float) -> str:

@@ -1,6 +1,8 @@
 """The hybrid-game planner (paper §IV-V): lattice A* whose every node predicts the field of
 view it will have, updates its own copy of the hidden set with it, and survives only if the
-Theorem 1 check (PlanSafe) holds at the next waypoint."""
+Theorem 1 check (PlanSafe) holds at the next waypoint. Every node, and every verified tick,
+updates the hidden set's follower flags along its planned poses (docs/DESIGN.md §1.2, duty
+history), as the tracker does from the ego's true pose."""
 
 from __future__ import annotations
 
@@ -9,28 +11,33 @@ from functools import partial
 
 from occsim.game.closed_loop import PlanSafeQueries, plan_safe
 from occsim.game.ego import EgoState
+from occsim.game.follower_binding import bind_followers
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.astar import Node, search
+from occsim.planning.lattice import rollout_edge
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Observation, PlannerKind
 from occsim.planning.clearance import EdgeChecker, lane_penalties, creep_room, leader_room
 from occsim.planning.context import PlanningContext
 from occsim.planning.mode_machine import ModeMachinePlanner
 from occsim.planning.plan import Plan
-from occsim.planning.threats import AdversaryReach, merge_shadows, observed_bodies, threat_shadows
+from occsim.planning.threats import AdversaryReach, merge_shadows, observed_bodies
 
 
 class _NodeSets:
-    """A node's hidden set before the observation predicted at its pose (``prior``), and,
-    computed once on its first expansion, the set its children start from: the prior with that
-    observation applied, propagated one planning step (``children``)."""
+    """A node's hidden set before the observation predicted at its pose (``prior``, its
+    follower flags set along the node's edge), and, computed once on its first expansion, the
+    set its children start from: the prior with that observation applied, propagated one
+    planning step (``children``; each child sets the flags for its own edge)."""
 
     __slots__ = ("prior", "children", "shadows")
 
     def __init__(self, prior: HiddenSet, children: HiddenSet | None = None):
         self.prior = prior
         self.children = children
-        self.shadows = None   # the children's pursuers for PlanSafe (prepared): their prior's shadows and the adversaries
+        # the children's pursuers for PlanSafe (prepared), by follower flags: their prior's
+        # shadows and the adversaries
+        self.shadows: dict[bytes, object] = {}
 
 
 class HybridPlanner(ModeMachinePlanner):
@@ -44,12 +51,16 @@ class HybridPlanner(ModeMachinePlanner):
 
     def verify(self, obs: Observation, nxt: EgoState) -> bool:
         tau = nxt.t - obs.t
-        return plan_safe(nxt, threat_shadows(obs, tau), obs.obstacles, self.ctx.game)
+        hidden = obs.hidden.propagate(tau) if tau > 0 else obs.hidden
+        hidden = bind_followers(hidden, nxt, self.ctx.game)
+        return plan_safe(nxt, merge_shadows(hidden.as_arrays(), AdversaryReach(obs).at(tau)), obs.obstacles,
+                         self.ctx.game)
 
     def play_open_loop(self, obs: Observation) -> Plan | None:
         ctx = self.ctx
         t0 = obs.t
         dt = ctx.lattice.step_s
+        tick = self.ctx.game.manoeuvres.dt
         edges = EdgeChecker(ctx, obs)
         reach = AdversaryReach(obs)
         safe = PlanSafeQueries(obs.obstacles, ctx.game)
@@ -87,10 +98,20 @@ class HybridPlanner(ModeMachinePlanner):
                     cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, tau, obs.obstacles,
                                                     occluders_at(parent.k, tau))
                     sets.children = sets.prior.observe_then_step(cleared, dt, bodies_at(parent.k + 1))
-                sets.shadows = safe.prepare(merge_shadows(sets.children.as_arrays(), adversaries_at(parent.k + 1)))
-            if not safe(child, sets.shadows):
+            # the follower flags along this edge (the duty needs the ego in the lane throughout)
+            between = ()
+            if sets.children.as_arrays().bound.any():
+                between = [EgoState(*row, t=parent.state.t + (q + 1) * tick) for q, row in
+                           enumerate(rollout_edge(parent.state, float(action[0]), float(action[1]), dt, tick)[:-1])]
+            prior = bind_followers(sets.children, child, ctx.game, between)
+            key = prior.as_arrays().bound.tobytes()
+            shadows = sets.shadows.get(key)
+            if shadows is None:
+                shadows = sets.shadows[key] = safe.prepare(merge_shadows(prior.as_arrays(),
+                                                                         adversaries_at(parent.k + 1)))
+            if not safe(child, shadows):
                 return False, None
-            return True, _NodeSets(sets.children)
+            return True, _NodeSets(prior)
 
         res = search(obs.ego, ctx.lattice, ctx.actions, ctx.speed_limit, ctx.limits.a_lon_max, accept,
                      partial(lane_penalties, ctx), root_payload=_NodeSets(obs.hidden),

@@ -45,13 +45,8 @@ class AdversaryReach:
 
 
 def merge_shadows(a: ShadowArrays, b: ShadowArrays) -> ShadowArrays:
-    if len(b) == 0:
-        return a
-    if len(a) == 0:
-        return b
-    return ShadowArrays(lane=np.concatenate([a.lane, b.lane]), lo=np.concatenate([a.lo, b.lo]),
-                        hi=np.concatenate([a.hi, b.hi]), v_hi=np.concatenate([a.v_hi, b.v_hi]),
-                        open_rear=np.concatenate([a.open_rear, b.open_rear]))
+    """Both sets of shadows, follower flags included (``ShadowArrays.concat``)."""
+    return a.concat(b)
 
 
 def threat_shadows(obs: Observation, tau: float, reach: AdversaryReach | None = None) -> ShadowArrays:

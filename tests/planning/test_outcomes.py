@@ -181,14 +181,15 @@ def test_summit_hybrid_plans_hold_for_the_whole_run():
     assert s["mode_switches"] == 0
 
 
-@pytest.mark.xfail(strict=True, reason="stopped behind the car 29 m past the crest, the ego cannot see back over "
-                                       "the crest: the hidden set lets a 30 m/s follower appear just behind it, "
-                                       "too close to brake for a standing ego (the game's follower brakes only "
-                                       "from now, not from when the ego entered its lane), so no lattice plan "
-                                       "passes PlanSafe and each tick falls back to ClosedLoop with nothing new "
-                                       "seen: a matter of the follower rule / the safe set, not of the planner")
 def test_summit_obstacle_hybrid_plans_hold_after_the_car_is_seen():
-    assert outcome("summit_obstacle", "hybrid")["closed_loop_unforeseen_ticks"] == 0
+    """Stopped behind the car past the crest, the ego cannot see back over it, and the hidden
+    set still carries the lane's 30 m/s close behind it; but every vehicle there has been its
+    bound follower since a tick at which it could stop behind the ego (docs/DESIGN.md §1.2,
+    duty history), so the stop passes PlanSafe: the hybrid slows and stops by plan, no tick is
+    ClosedLoop and no plan is given up (there were 80 of each before the duty history)."""
+    s = outcome("summit_obstacle", "hybrid")
+    assert s["closed_loop_unforeseen_ticks"] == 0 and s["closed_loop_ticks"] == 0
+    assert s["plan_verify_failures"] == 0 and not s["collided"]
 
 
 @pytest.mark.parametrize("scenario", ["junction_pass", "junction_yield", "overtake_complete", "overtake_abort"])

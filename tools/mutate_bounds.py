@@ -10,6 +10,9 @@ tests. The unmutated copy is run first and must pass, or a "caught" would mean n
     python tools/mutate_bounds.py accel_0.9 --tests tests/game/test_boundary_closed_form.py
     python tools/mutate_bounds.py --list
 
+A mutation may name its own tests (``Mutation.tests``: the follower flag's is caught by
+``tests/hidden/test_follower_history.py``); those then replace ``--tests`` for it.
+
 Exit status 0 when the unmutated copy passes and every mutation run is caught, 1 otherwise,
 2 on bad arguments. Each copy compiles the numba kernels afresh (about a minute).
 
@@ -60,15 +63,19 @@ class Mutation:
         name: how the command line names it.
         what: one line saying what is wrong.
         edits: the replacements that make it.
+        tests: the tests that must catch it, if not the chosen ones (``--tests``): a bound
+            outside PlanSafe's box test has its own.
     """
 
     name: str
     what: str
     edits: tuple[Edit, ...]
+    tests: tuple[str, ...] = ()
 
 
 BOX = "occsim/game/kernels/box_danger.py"
 PLAN_SAFE = "occsim/game/kernels/plan_safe.py"
+DUTY = "occsim/hidden/follower_duty.py"
 
 MUTATIONS = (
     Mutation("accel_0.9", "PlanSafe's pursuer accelerates at 0.9 x a_max (box test, moving and stopped phases)",
@@ -78,6 +85,12 @@ MUTATIONS = (
               Edit(PLAN_SAFE, "vmax = C.lane_vmax[shadows.lane[i]]", "vmax = 0.95 * C.lane_vmax[shadows.lane[i]]", 1))),
     Mutation("reach_cap_0.95", "the reach's speed cap alone is 0.95 x the path's cap (box speeds kept)",
              (Edit(BOX, "V = max(C.path_vcap[pth], box[3])", "V = max(0.95 * C.path_vcap[pth], box[3])", 1),)),
+    Mutation("duty_corner_1.1", "the follower flag binds a shadow whose corner could stop behind the ego only "
+             "braking at 1.1 x d_max (10 % optimistic)",
+             (Edit(DUTY, "follower_stopping_point(his[i], vs[i], odd, delay, v_cap) <= stop",
+                   "follower_stopping_point(his[i], vs[i], ODD(a_max=odd.a_max, d_max=1.1 * odd.d_max), delay, v_cap)"
+                   " <= stop", 1),),
+             tests=("tests/hidden/test_follower_history.py",)),
 )
 
 
@@ -146,10 +159,12 @@ def check(names: list[str], tests: list[str], extra: list[str], keep: bool, base
     unknown = [n for n in names if n not in by_name]
     if unknown:
         raise UsageError(f"unknown mutation {unknown[0]!r} (known: {', '.join(by_name)})")
-    for t in tests:
+    chosen = [by_name[n] for n in names]
+    own = [t for m in chosen for t in m.tests if t not in tests]
+    for t in list(tests) + own:
         if not (REPO / t.split("::")[0]).exists():
             raise UsageError(f"no such test file: {t}")
-    runs = ([None] if baseline else []) + [by_name[n] for n in names]
+    runs = ([None] if baseline else []) + chosen
     scratch = Path(tempfile.mkdtemp(prefix="occsim_mutate_"))
     ok = True
     try:
@@ -160,7 +175,9 @@ def check(names: list[str], tests: list[str], extra: list[str], keep: bool, base
             if m is not None:
                 apply(m, root)
             dropped = drop_numba_caches(root)
-            code, failed, ran, dt = run_tests(root, tests, extra)
+            # the unmutated copy runs every test a mutation below will be judged by
+            run = list(tests) + list(dict.fromkeys(own)) if m is None else list(m.tests or tests)
+            code, failed, ran, dt = run_tests(root, run, extra)
             if m is None:
                 verdict = "passes" if code == 0 else "FAILS (fix this first: a catch means nothing)"
                 ok &= code == 0

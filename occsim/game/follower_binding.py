@@ -25,6 +25,7 @@ from occsim.game.context import GameContext
 from occsim.game.ego import EgoState
 from occsim.hidden.follower_duty import EgoOnLanes, ego_stopping_point
 from occsim.hidden.hidden_set import HiddenSet
+from occsim.hidden.kernels import BOUND_NO
 
 
 def ego_on_lanes(ego: EgoState, lanes, ctx: GameContext) -> EgoOnLanes:
@@ -56,19 +57,31 @@ def ego_on_lanes(ego: EgoState, lanes, ctx: GameContext) -> EgoOnLanes:
 
 def bind_followers(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) -> HiddenSet:
     """``hidden`` with its follower flags set for the ego at ``ego`` (the tracker's update at
-    the ego's true pose, a planner node's at its planned pose). ``between``: the ego's poses
-    since the flags were last set (a planning edge's 0.1 s states before its end, as
-    ``EgoState``); a flag survives only on a lane the ego is certainly present in at all of
-    them (the duty ends when the ego leaves the lane)."""
-    if len(hidden) == 0:
-        return hidden
+    the ego's true pose, a planner node's at its planned pose). ``between``: as for
+    ``bound_row``."""
+    return hidden if len(hidden) == 0 else hidden.with_bound_row(bound_row(hidden, ego, ctx, between))
+
+
+def bound_row(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) -> np.ndarray:
+    """The follower flags of ``hidden`` for the ego at ``ego`` as the set's kernel row
+    (``HiddenSet.bound_row``), without building the set: a planner's node builds one set per
+    distinct row. ``between``: the ego's poses since the flags were last set (a planning
+    edge's 0.1 s states before its end, as ``EgoState``), or a function giving them (called
+    only when a flag could survive); a flag survives only on a lane the ego is certainly
+    present in at all of them (the duty ends when the ego leaves the lane)."""
     sh = hidden.as_arrays()
+    own = sh.lane[ctx.lane_slot[sh.lane] >= 0]   # the duty binds in the ego's own direction only
+    on = ego_on_lanes(ego, own, ctx) if len(own) else EgoOnLanes.nowhere(abs(float(ctx.limits.a_lon_min)))
+    if len(on.lane) == 0:
+        return np.full(len(hidden), BOUND_NO)
     held = None
-    if len(between) and sh.bound.any():
-        lanes = set(sh.lane[sh.bound].tolist())
-        for state in between:
-            lanes &= set(ego_on_lanes(state, sorted(lanes), ctx).lane.tolist())
-            if not lanes:
-                break
-        held = np.array(sorted(lanes), dtype=np.int64)
-    return hidden.bind_followers(ego_on_lanes(ego, sh.lane, ctx), ctx.danger.follower_delay, held)
+    if sh.bound.any():
+        lanes = set(sh.lane[sh.bound].tolist()) & set(on.lane.tolist())
+        states = between() if callable(between) else between
+        if lanes and len(states):
+            for state in states:
+                lanes &= set(ego_on_lanes(state, sorted(lanes), ctx).lane.tolist())
+                if not lanes:
+                    break
+            held = np.array(sorted(lanes), dtype=np.int64)
+    return hidden.bound_row(on, ctx.danger.follower_delay, held)

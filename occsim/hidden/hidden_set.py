@@ -281,6 +281,11 @@ class HiddenSet:
         given, the lanes in which the ego has stayed certainly present since the flags were
         last set (a planning edge's intermediate poses); a flag on any other lane is dropped
         before the update."""
+        return self.with_bound_row(self.bound_row(ego, delay, held))
+
+    def bound_row(self, ego: EgoOnLanes, delay: float, held: np.ndarray | None = None) -> np.ndarray:
+        """The kernel row ``BOUND`` that ``bind_followers`` would give the set (``BOUND_YES``
+        or ``BOUND_NO`` per shadow)."""
         S = self.state
         lane = S[_k.LANE].astype(np.int64)
         was = S[_k.BOUND] == _k.BOUND_YES
@@ -288,8 +293,14 @@ class HiddenSet:
             keep = set(np.asarray(held, dtype=np.int64).tolist())
             was = was & np.array([k in keep for k in lane.tolist()], dtype=bool)
         flags = bound_flags(lane, S[_k.HI], S[_k.VHI], was, ego, self.model.cap, self.model.odd, float(delay))
-        out = S.copy()
-        out[_k.BOUND] = np.where(flags, _k.BOUND_YES, _k.BOUND_NO)
+        return np.where(flags, _k.BOUND_YES, _k.BOUND_NO)
+
+    def with_bound_row(self, row: np.ndarray) -> "HiddenSet":
+        """The set with its ``BOUND`` row replaced (``bound_row``); itself if nothing changes."""
+        if np.array_equal(row, self.state[_k.BOUND]):
+            return self   # the set is immutable
+        out = self.state.copy()
+        out[_k.BOUND] = row
         return HiddenSet(self.model, self.t, out)
 
     def copy(self) -> "HiddenSet":

@@ -11,7 +11,7 @@ from functools import partial
 
 from occsim.game.closed_loop import PlanSafeQueries, plan_safe
 from occsim.game.ego import EgoState
-from occsim.game.follower_binding import bind_followers
+from occsim.game.follower_binding import bind_followers, bound_row
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.astar import Node, search
 from occsim.planning.lattice import rollout_edge
@@ -35,9 +35,9 @@ class _NodeSets:
     def __init__(self, prior: HiddenSet, children: HiddenSet | None = None):
         self.prior = prior
         self.children = children
-        # the children's pursuers for PlanSafe (prepared), by follower flags: their prior's
-        # shadows and the adversaries
-        self.shadows: dict[bytes, object] = {}
+        # by the children's follower flags (the BOUND row's bytes): their prior and their
+        # pursuers for PlanSafe (prepared: the prior's shadows and the adversaries)
+        self.shadows: dict[bytes, tuple] = {}
 
 
 class HybridPlanner(ModeMachinePlanner):
@@ -99,16 +99,19 @@ class HybridPlanner(ModeMachinePlanner):
                                                     occluders_at(parent.k, tau))
                     sets.children = sets.prior.observe_then_step(cleared, dt, bodies_at(parent.k + 1))
             # the follower flags along this edge (the duty needs the ego in the lane throughout)
-            between = ()
-            if sets.children.as_arrays().bound.any():
-                between = [EgoState(*row, t=parent.state.t + (q + 1) * tick) for q, row in
-                           enumerate(rollout_edge(parent.state, float(action[0]), float(action[1]), dt, tick)[:-1])]
-            prior = bind_followers(sets.children, child, ctx.game, between)
-            key = prior.as_arrays().bound.tobytes()
-            shadows = sets.shadows.get(key)
-            if shadows is None:
-                shadows = sets.shadows[key] = safe.prepare(merge_shadows(prior.as_arrays(),
-                                                                         adversaries_at(parent.k + 1)))
+            def between():
+                return [EgoState(*row, t=parent.state.t + (q + 1) * tick) for q, row in
+                        enumerate(rollout_edge(parent.state, float(action[0]), float(action[1]), dt, tick)[:-1])]
+
+            # most children of a node share their flags: one set and one PlanSafe input per row
+            row = bound_row(sets.children, child, ctx.game, between) if len(sets.children) else None
+            key = b"" if row is None else row.tobytes()
+            got = sets.shadows.get(key)
+            if got is None:
+                prior = sets.children if row is None else sets.children.with_bound_row(row)
+                got = sets.shadows[key] = (prior, safe.prepare(merge_shadows(prior.as_arrays(),
+                                                                             adversaries_at(parent.k + 1))))
+            prior, shadows = got
             if not safe(child, shadows):
                 return False, None
             return True, _NodeSets(prior)

@@ -28,31 +28,41 @@ from occsim.hidden.hidden_set import HiddenSet
 from occsim.hidden.kernels import BOUND_NO
 
 
-def ego_on_lanes(ego: EgoState, lanes, ctx: GameContext) -> EgoOnLanes:
-    """The lanes among ``lanes`` (indices into ``ctx.graph``) in which the ego at ``ego`` is
-    certainly present, with its rear and stopping point on each (lower bounds) [m]."""
-    brake = abs(float(ctx.limits.a_lon_min))
-    psi = math.atan2(ego.v_lat, ego.v_lon) if ego.v_lon > 0 or ego.v_lat != 0 else 0.0
-    try:
-        i, j, p = ctx.grid.cell(ego.s, ego.l, psi)
-    except ValueError:
-        return EgoOnLanes.nowhere(brake)
+def present_lanes(ctx: GameContext, s: float, l: float, v_lon: float, v_lat: float, lanes) -> list[tuple[int, float]]:
+    """(lane, rear bound [m]) for each own-direction lane among ``lanes`` (indices into
+    ``ctx.graph``) in which the ego at route pose (``s``, ``l`` [m]) moving at (``v_lon``,
+    ``v_lat`` [m/s]) is certainly present: the tables' cell lookups (``OccupancyTables.present``
+    and ``interval``, whose lowest touched arc length is the rear bound) on the pose's one cell.
+    Plain floats: a planner calls it for every search node and its edge's poses."""
+    psi = math.atan2(v_lat, v_lon) if v_lon > 0 or v_lat != 0 else 0.0
+    g = ctx.grid   # RouteGrid.cell in plain floats (it costs more than the rest with numpy's floor)
+    i = math.floor((s - g.s0) / g.ds)
+    j = math.floor((l - g.l0) / g.dl)
+    if not (0 <= i < g.n_s and 0 <= j < g.n_l) or abs(psi) > g.psi_max:
+        return []
+    p = min(math.floor((psi + g.psi_max) / (2 * g.psi_max / g.n_psi)), g.n_psi - 1)
     tb = ctx.tables
-    ks, rears = [], []
-    for k in sorted(set(np.asarray(lanes, dtype=np.int64).tolist())):
-        # the tables' cell lookups (OccupancyTables.present / interval) on the one cell
+    out = []
+    for k in lanes:
         if ctx.lane_slot[k] < 0 or tb.nw[k] == 0 or not tb.i0[k] <= i < tb.i0[k] + tb.nw[k]:
             continue
         row = int(tb.off[k] + i - tb.i0[k])
         lo = float(tb.LO[0, row, j, p])
-        if not tb.PRES[0, row, j, p] or lo > tb.HI[0, row, j, p]:
-            continue
-        ks.append(k)
-        rears.append(lo)
+        if tb.PRES[0, row, j, p] and lo <= tb.HI[0, row, j, p]:
+            out.append((k, lo))
+    return out
+
+
+def ego_on_lanes(ego: EgoState, lanes, ctx: GameContext) -> EgoOnLanes:
+    """The lanes among ``lanes`` (indices into ``ctx.graph``) in which the ego at ``ego`` is
+    certainly present, with its rear and stopping point on each (lower bounds) [m]."""
+    brake = abs(float(ctx.limits.a_lon_min))
+    found = present_lanes(ctx, float(ego.s), float(ego.l), float(ego.v_lon), float(ego.v_lat),
+                          sorted(set(np.asarray(lanes, dtype=np.int64).tolist())))
     v = max(float(ego.v_lon), 0.0)
-    stop = [ego_stopping_point(e, v, brake) for e in rears]
-    return EgoOnLanes(lane=np.array(ks, dtype=np.int64), rear=np.array(rears, dtype=float),
-                      stop=np.array(stop, dtype=float), ego_brake=brake)
+    return EgoOnLanes(lane=np.array([k for k, _ in found], dtype=np.int64),
+                      rear=np.array([e for _, e in found], dtype=float),
+                      stop=np.array([ego_stopping_point(e, v, brake) for _, e in found], dtype=float), ego_brake=brake)
 
 
 def bind_followers(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) -> HiddenSet:
@@ -66,7 +76,8 @@ def bound_row(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) ->
     """The follower flags of ``hidden`` for the ego at ``ego`` as the set's kernel row
     (``HiddenSet.bound_row``), without building the set: a planner's node builds one set per
     distinct row. ``between``: the ego's poses since the flags were last set (a planning
-    edge's 0.1 s states before its end, as ``EgoState``), or a function giving them (called
+    edge's 0.1 s states before its end, as ``EgoState`` or (s, l, v_lon, v_lat) in plain
+    floats), or a function giving them (called
     only when a flag could survive); a flag survives only on a lane the ego is certainly
     present in at all of them (the duty ends when the ego leaves the lane)."""
     sh = hidden.as_arrays()
@@ -80,7 +91,9 @@ def bound_row(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) ->
         states = between() if callable(between) else between
         if lanes and len(states):
             for state in states:
-                lanes &= set(ego_on_lanes(state, sorted(lanes), ctx).lane.tolist())
+                if isinstance(state, EgoState):
+                    state = (state.s, state.l, state.v_lon, state.v_lat)
+                lanes &= {k for k, _ in present_lanes(ctx, *state, sorted(lanes))}
                 if not lanes:
                     break
             held = np.array(sorted(lanes), dtype=np.int64)

@@ -119,3 +119,31 @@ def test_flag_is_set_from_the_ego_pose_and_clears_when_the_ego_leaves_its_lane()
     # a planning edge that passes through the opposite lane drops the flags it held
     assert bind_followers(held, STOPPED, ctx, between=[away]).as_arrays().bound.tolist() == [True, False]
     assert bind_followers(held, STOPPED, ctx, between=[STOPPED]).as_arrays().bound.tolist() == [True, True]
+
+
+def test_present_lanes_reads_the_occupancy_tables_exactly():
+    """``present_lanes`` (the flag's presence and rear, in plain floats) answers what the
+    tables' own lookups answer, on 3000 random poses on and around the summit's route."""
+    import math
+
+    from occsim.game.follower_binding import present_lanes
+
+    ctx = context("summit")
+    lanes = list(range(len(ctx.graph)))
+    rng = np.random.default_rng(4)
+    n_present = 0
+    for _ in range(3000):
+        s, l = rng.uniform(-10.0, 650.0), rng.uniform(-5.0, 5.0)
+        v, vl = rng.uniform(0.0, 30.0), rng.choice([0.0, rng.uniform(-2.0, 2.0)])
+        psi = math.atan2(vl, v) if v > 0 or vl != 0 else 0.0
+        try:
+            ctx.grid.cell(s, l, psi)
+        except ValueError:
+            assert present_lanes(ctx, s, l, v, vl, lanes) == []
+            continue
+        want = [(k, ctx.tables.interval(k, s, l, psi)[0]) for k in lanes
+                if ctx.lane_slot[k] >= 0 and ctx.tables.present(k, s, l, psi)
+                and ctx.tables.interval(k, s, l, psi) is not None]
+        assert present_lanes(ctx, s, l, v, vl, lanes) == want
+        n_present += bool(want)
+    assert n_present > 500

@@ -59,6 +59,9 @@ def test_every_sample_ran_once_for_every_planner_without_errors(smoke):
     assert (table.groupby("sample_id")[params].nunique() == 1).all().all()
     # each pursuer was drawn from the hidden set, so it spawned and was admissible
     assert (table["pursuers_spawned"] == 1).all() and admissible_mask(table).all()
+    # and SUMO did insert it: a gap to it was measured in every episode (SUMO refuses, with
+    # only a printed error, a car too fast to stop for an unprioritised junction just ahead)
+    assert table["min_gap_to_pursuer_m"].notna().all(), table.loc[table["min_gap_to_pursuer_m"].isna(), "run_id"]
     on_disk = pd.read_parquet(result.out_dir / CAMPAIGN_TABLE)
     assert list(on_disk["run_id"]) == list(table["run_id"])
 
@@ -81,10 +84,30 @@ def test_the_naive_planner_collides_often_on_the_same_samples(smoke):
     summary = result.summary.set_index(["scenario", "planner"])
     naive = summary.loc[("all", "naive")]
     assert naive.admissible == len(config.labels) * config.episodes
-    assert naive.collision_rate >= 0.25 and naive.collision_ci_low >= 0.15  # measured: 0.36 [0.23, 0.51]
+    assert naive.collision_rate >= 0.25 and naive.collision_ci_low >= 0.15  # measured: 0.33 [0.23, 0.45] (23/70)
     assert summary.loc[("summit", "naive")].collision_rate >= 0.5  # the stopped car beyond the crest
     assert naive.with_pursuer == naive.collisions
     assert naive.closest_m == 0.0
+
+
+def test_the_naive_planner_is_caught_on_the_new_networks_and_the_safe_planners_are_not(smoke):
+    config, result = smoke
+    summary = result.summary.set_index(["scenario", "planner"])
+    new = [label for label in ("urban_cross", "highway_pass") if label in config.labels]
+    assert len(new) == 2  # the urban grid and the highway (issue 20)
+    for label in new:
+        for planner in ("hybrid", "baseline", "naive"):
+            row = summary.loc[(label, planner)]
+            assert row.admissible == config.episodes
+        for planner in ("hybrid", "baseline"):
+            assert summary.loc[(label, planner)].collisions == 0
+    # the car from the side street that speeds up as it comes into view (measured: 6 of 14)
+    assert summary.loc[("urban_cross", "naive")].collision_rate >= 0.25
+    # a stopped car in the trucks' shadow (measured: 3 of 14)
+    assert summary.loc[("highway_pass", "naive")].collisions >= 1
+    # each safe planner met the pursuer up close on each label: these samples test it
+    # (measured: hybrid 9.3 and 1.3 m, baseline 10.8 and 1.7 m)
+    assert max(summary.loc[(label, p)].closest_m for label in new for p in ("hybrid", "baseline")) < 15.0
 
 
 def test_every_collision_is_saved_and_its_file_replays_it(smoke, runner):

@@ -323,8 +323,11 @@ class _Episode:
         hit_ids = [c for c in trace["collision_with"] if c]
         summary["collision_with"] = hit_ids[0] if hit_ids else ""
         summary["sumo_collisions"] = len(self.sumo_partners)
-        summary["pursuers_spawned"] = len(self.admissible)
-        summary["pursuer_admissible"] = all(self.admissible.values()) if self.admissible else None
+        # a pursuer SUMO refused to insert never drove: it neither counts nor decides admissibility
+        spawned = {i: a for i, a in self.admissible.items() if i not in self.h.refused}
+        summary["pursuers_spawned"] = len(spawned)
+        summary["pursuer_admissible"] = all(spawned.values()) if spawned else None
+        summary["pursuers_refused"] = len(self.h.refused)
         summary["obs_decel_violations"] = int(self.h.obs_decel_violations)
         summary["initial_vehicles"] = int(self.h.initial_vehicles)
         summary["observed_max"] = int(trace["n_observed"].max()) if len(trace) else 0

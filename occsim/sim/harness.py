@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 
-from occsim.road.footprint import rectangle_corners
 from occsim.road.lanes import RoadNetwork
 from occsim.road.route import Route
 from occsim.road.signals import route_signals
@@ -40,11 +39,8 @@ DECEL_TOL_MPS2 = 0.05
 
 @dataclass(frozen=True)
 class EgoCommand:
-    """Target pose and speed of the ego for the next step.
-
-    Attributes:
-        x, y: footprint centre [m].  yaw: heading [rad] CCW from +x.  speed: [m/s].
-    """
+    """Target pose and speed of the ego for the next step: footprint centre ``x, y`` [m],
+    heading ``yaw`` [rad] CCW from +x, ``speed`` [m/s]."""
 
     x: float
     y: float
@@ -91,6 +87,8 @@ class Harness:
         self.dims: dict[str, tuple[float, float]] = {}
         self._pursuer_speed: dict[int, float] = {}
         self._spawned: set[int] = set()
+        self._inserting: set[int] = set()
+        self.refused: set[int] = set()   # pursuers SUMO refused to insert where due
         self._skipped: set[int] = set()
         self.spawn_states: dict[int, tuple[float, float]] = {}
         self._static_polygons: list[np.ndarray] | None = None
@@ -193,6 +191,7 @@ class Harness:
         self._spawn_due(0.0)
         self._place_ego_at_start()
         ls.simulationStep()
+        self._drop_refused()
         # a placed vehicle SUMO could not insert at once would appear later out of nowhere
         for vid in set(ls.simulation.getPendingVehicles()) & initial:
             ls.vehicle.remove(vid)
@@ -227,8 +226,23 @@ class Harness:
         ls.vehicle.setSpeed(vid, speed_mps)
         self._pursuer_speed[i] = speed_mps
         self._spawned.add(i)
+        self._inserting.add(i)
         self.spawn_states[i] = (float(pos_m), float(speed_mps))
         self.kinds[vid] = VehicleKind.PURSUER
+
+    def _drop_refused(self) -> None:
+        """Pursuers SUMO did not insert in this step (e.g. too fast for a right-before-left
+        junction just ahead) never existed: removed and counted in ``refused``."""
+        if self._inserting:
+            present = set(self.ls.vehicle.getIDList())
+            for i in self._inserting:
+                if f"pursuer{i}" not in present:   # dropped by SUMO, or still pending
+                    if f"pursuer{i}" in self.ls.simulation.getPendingVehicles():
+                        self.ls.vehicle.remove(f"pursuer{i}")
+                    self._spawned.discard(i)
+                    self.spawn_states.pop(i, None)
+                    self.refused.add(i)
+            self._inserting.clear()
 
     def skip_pursuer(self, i: int) -> None:
         """Pursuer ``i`` will not be spawned (no admissible hidden state existed)."""
@@ -257,25 +271,11 @@ class Harness:
     def _follower_view(self, vid: str, snap: Snapshot | None) -> pursuer_rules.FollowerView | None:
         if snap is None or snap.ego is None:
             return None
-        ls = self.ls
-        lane_id = ls.vehicle.getLaneID(vid)
+        lane_id = self.ls.vehicle.getLaneID(vid)
         if lane_id not in self.net.lanes:
             return None
-        lane = self.net.lane(lane_id)
-        e = snap.ego
-        s_e, l_e = lane.centre.project(np.array([e.x, e.y]))
-        if abs(float(l_e)) > lane.width / 2 + self.scenario.ego.width_m / 2:
-            return None
-        if math.cos(e.yaw - float(lane.centre.heading(s_e))) < 0.5:
-            return None
-        s_front = float(lane.centre.from_3d_length(ls.vehicle.getLanePosition(vid)))
-        # the ego's rearmost corner along the lane (under yaw it lies behind centre - L/2)
-        corners = rectangle_corners(e.x, e.y, e.yaw, self.scenario.ego.length_m, self.scenario.ego.width_m)[0]
-        s_corners, _ = lane.centre.project(corners)
-        gap = float(np.min(s_corners)) - s_front
-        if gap < -0.5:
-            return None  # the ego is not ahead of it
-        return pursuer_rules.FollowerView(gap=gap, ego_speed=e.speed * math.cos(e.yaw - float(lane.centre.heading(s_e))))
+        return pursuer_rules.follower_view(self.net.lane(lane_id), self.ls.vehicle.getLanePosition(vid), snap.ego,
+                                           self.scenario.ego.length_m, self.scenario.ego.width_m)
 
     def _drive_pursuers(self, t: float, snap: Snapshot | None) -> None:
         ls = self.ls
@@ -311,6 +311,7 @@ class Harness:
         self.move_ego(cmd)
         t1 = time.perf_counter()
         self.ls.simulationStep()
+        self._drop_refused()
         t2 = time.perf_counter()
         snap = self.snapshot()
         t3 = time.perf_counter()

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from occsim.odd import ODD
+from occsim.road.footprint import rectangle_corners
+from occsim.road.lanes import Lane
 from occsim.scenarios.model import Behaviour, PursuerSpec
 
 
@@ -72,3 +77,24 @@ def next_speed(spec: PursuerSpec, age_s: float, speed: float, speed_limit: float
         if gap_next + follower.ego_speed ** 2 / (2 * d) <= v_new ** 2 / (2 * d) + 0.05:
             v_new = max(speed - d * dt, 0.0)
     return v_new
+
+
+def follower_view(lane: Lane, lane_pos_3d: float, ego, ego_length: float, ego_width: float) -> FollowerView | None:
+    """What a vehicle on ``lane`` whose front is at SUMO lane position ``lane_pos_3d`` sees of
+    the ego (``snapshot.EgoPose``) ahead of it in that lane, or None when the ego is not in the
+    lane (laterally, or heading another way) or not ahead of it. The gap runs to the ego's
+    rearmost corner along the lane, which under yaw lies behind its centre less half its
+    length."""
+    s_e, l_e = lane.centre.project(np.array([ego.x, ego.y]))
+    if abs(float(l_e)) > lane.width / 2 + ego_width / 2:
+        return None
+    heading = float(lane.centre.heading(s_e))
+    if math.cos(ego.yaw - heading) < 0.5:
+        return None
+    s_front = float(lane.centre.from_3d_length(lane_pos_3d))
+    corners = rectangle_corners(ego.x, ego.y, ego.yaw, ego_length, ego_width)[0]
+    s_corners, _ = lane.centre.project(corners)
+    gap = float(np.min(s_corners)) - s_front
+    if gap < -0.5:
+        return None
+    return FollowerView(gap=gap, ego_speed=ego.speed * math.cos(ego.yaw - heading))

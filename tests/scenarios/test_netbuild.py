@@ -7,7 +7,7 @@ from occsim.scenarios.netbuild import build_all, network_names, sources_dir, str
 def test_packaged_networks_match_a_fresh_netconvert_build_of_the_sources(tmp_path):
     assert network_names() == ["blind_summit", "highway", "overtake", "t_junction", "urban_grid"]
     built = build_all(out_root=tmp_path)
-    assert len(built) == 4
+    assert len(built) == 5
     for path in built:
         packaged = networks_dir() / path.parent.name / path.name
         fresh = strip_generated_header(path.read_text())

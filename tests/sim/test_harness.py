@@ -227,3 +227,26 @@ def test_a_vehicle_braking_hard_as_the_ego_s_follower_is_no_violation():
         violations = h.obs_decel_violations
     assert max(-np.diff(truck)) / h.dt > 0.5 + 0.1     # it did brake harder than d_obs
     assert violations == 0
+
+
+def test_a_pursuer_sumo_refuses_to_insert_is_counted_as_refused_not_as_spawned():
+    """SUMO drops a vehicle too fast to stop for a right-before-left junction just ahead of
+    where it is added ("will not be able to depart ... unpriorised junction too close"): such a
+    pursuer never drove, so the run must not count it as a tested, admissible pursuer (the
+    campaign did, in 10 of 120 episodes on the urban grid)."""
+    from occsim.episode.loop import run_episode
+    from occsim.scenarios.loader import load_scenario
+
+    def run(pos):
+        sc = load_scenario("urban_cross", [f"pursuer.0.pos_m={pos}", "pursuer.0.speed_mps=13.0",
+                                           "pursuer.0.spawn_time_s=1.0", 'pursuer.0.behaviour="constant"',
+                                           "duration_s=3"])
+        return run_episode(sc, "naive")
+
+    near = run(80.0)  # 5 m before the junction C2 at 13 m/s
+    s = near.summary
+    assert (s["pursuers_spawned"], s["pursuers_refused"], s["pursuer_admissible"]) == (0, 1, None)
+    assert near.trace["gap_to_pursuer_m"].isna().all()
+    far = run(70.0).summary   # 15 m before it: inserted
+    assert (far["pursuers_spawned"], far["pursuers_refused"], far["pursuer_admissible"]) == (1, 0, True)
+    assert far["min_gap_to_pursuer_m"] > 0

@@ -111,13 +111,18 @@ def creep_room(ctx: PlanningContext) -> Callable[[EgoState], float]:
     touch a foe lane: ``SafeSetTable.creep_end``, the same at every lateral offset); inf when
     the state is on or past a foe lane, or no conflict follows. Whether the ego may cross
     there is decided by the safety checks when it gets there, not by this value."""
-    grid, end = ctx.game.grid, ctx.game.safe.creep_end
+    return _room_to(ctx, ctx.game.safe.creep_end)
+
+
+def _room_to(ctx: PlanningContext, line: np.ndarray) -> Callable[[EgoState], float]:
+    """The room [m] from a state to ``line[i]`` of its route grid cell (inf off the grid)."""
+    grid = ctx.game.grid
 
     def room(state: EgoState) -> float:
         i = int(math.floor((state.s - grid.s0) / grid.ds))
         if not 0 <= i < grid.n_s:
             return math.inf
-        return max(float(end[i]) - state.s, 0.0)
+        return max(float(line[i]) - state.s, 0.0)
 
     return room
 
@@ -130,21 +135,13 @@ def stop_line_room(ctx: PlanningContext) -> Callable[[EgoState], float]:
     that has crossed it, and pays the same for the time it still needs to get there; with inf,
     a plan that waits and ends on the foe lane paid nothing and beat the plan that goes now
     and crosses it (the ego stood at the line of the second of two junctions for good)."""
-    grid, end = ctx.game.grid, ctx.game.safe.creep_end
+    end = ctx.game.safe.creep_end
     # an inf cell (on a foe lane, or clear up to the grid's end) takes the line of the first
     # finite cell ahead of it
     n = len(end)
     finite = np.where(np.isfinite(end), np.arange(n), n)
     first = np.minimum.accumulate(finite[::-1])[::-1]
-    ahead = np.where(first < n, np.asarray(end)[np.minimum(first, n - 1)], np.inf)
-
-    def room(state: EgoState) -> float:
-        i = int(math.floor((state.s - grid.s0) / grid.ds))
-        if not 0 <= i < grid.n_s:
-            return math.inf
-        return max(float(ahead[i]) - state.s, 0.0)
-
-    return room
+    return _room_to(ctx, np.where(first < n, np.asarray(end)[np.minimum(first, n - 1)], np.inf))
 
 
 def leader_room(ctx: PlanningContext, obs: Observation) -> Callable[[EgoState], float]:

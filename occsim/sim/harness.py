@@ -231,17 +231,16 @@ class Harness:
         self.kinds[vid] = VehicleKind.PURSUER
 
     def _drop_refused(self) -> None:
-        """Pursuers SUMO did not insert in this step (e.g. too fast for a right-before-left
-        junction just ahead) never existed: removed and counted in ``refused``."""
+        """Pursuers SUMO dropped in this step instead of inserting them (e.g. too fast for a
+        right-before-left junction just ahead) never existed: counted in ``refused``, never
+        retried. One still pending is inserted by SUMO once there is room, as any vehicle."""
         if self._inserting:
-            present = set(self.ls.vehicle.getIDList())
-            for i in self._inserting:
-                if f"pursuer{i}" not in present:   # dropped by SUMO, or still pending
-                    if f"pursuer{i}" in self.ls.simulation.getPendingVehicles():
-                        self.ls.vehicle.remove(f"pursuer{i}")
-                    self._spawned.discard(i)
-                    self.spawn_states.pop(i, None)
-                    self.refused.add(i)
+            present = set(self.ls.vehicle.getIDList()) | set(self.ls.simulation.getPendingVehicles())
+            for i in self._inserting - {int(v[7:]) for v in present if v.startswith("pursuer")}:
+                self._spawned.discard(i)
+                self.spawn_states.pop(i, None)
+                self.refused.add(i)
+                self._skipped.add(i)
             self._inserting.clear()
 
     def skip_pursuer(self, i: int) -> None:

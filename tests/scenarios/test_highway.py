@@ -136,10 +136,13 @@ def test_safe_planners_never_collide_on_the_highway(scenario, planner):
     assert s["pursuer_admissible"] and s["obs_decel_violations"] == 0
 
 
-@pytest.mark.parametrize("planner", ["hybrid", "naive", pytest.param("baseline", marks=pytest.mark.xfail(
-    strict=True, reason="measured: the baseline stops at the taper's start (route s = 506 m) and stands there "
-                        "for the last 19 s of the episode; Ω holds no stop in the taper (the right lane merges "
-                        "into the ego's) nor in the first 61 m past it (entry distance at 30 m/s)"))])
+BASELINE_NO_MERGE = pytest.mark.xfail(strict=True, reason=(
+    "measured: the baseline stops at the taper's start (route s = 506 m) and stands there for the last 19 s "
+    "of the episode; Ω holds no stop in the taper (the right lane merges into the ego's) nor in the first 61 m "
+    "past it (entry distance at 30 m/s)"))
+
+
+@pytest.mark.parametrize("planner", ["hybrid", "naive", pytest.param("baseline", marks=BASELINE_NO_MERGE)])
 def test_the_ego_merges_from_the_ramp_onto_the_motorway(planner):
     tr = episode("highway_merge", planner).trace
     y = tr["y"].to_numpy()

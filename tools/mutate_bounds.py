@@ -76,6 +76,8 @@ class Mutation:
 BOX = "occsim/game/kernels/box_danger.py"
 PLAN_SAFE = "occsim/game/kernels/plan_safe.py"
 DUTY = "occsim/hidden/follower_duty.py"
+CLEARANCE = "occsim/planning/clearance.py"
+SIGNALS = "occsim/game/signals.py"
 
 MUTATIONS = (
     Mutation("accel_0.9", "PlanSafe's pursuer accelerates at 0.9 x a_max (box test, moving and stopped phases)",
@@ -91,6 +93,16 @@ MUTATIONS = (
                    "follower_stopping_point(his[i], vs[i], ODD(a_max=odd.a_max, d_max=1.1 * odd.d_max), delay, v_cap)"
                    " <= stop", 1),),
              tests=("tests/hidden/test_follower_history.py",)),
+    Mutation("red_stop_1.05", "a plan state at a red light counts as able to stop braking at 1.05 x |a_lon_min| "
+             "(5 % optimistic)",
+             (Edit(CLEARANCE, "v * v / (-2.0 * limits.a_lon_min) <= stop_s",
+                   "v * v / (-2.0 * 1.05 * limits.a_lon_min) <= stop_s", 1),),
+             tests=("tests/sim/test_signals.py::test_a_plan_state_passes_the_stop_line_bound_exactly_when_full_"
+                    "braking_stops_it_in_time",)),
+    Mutation("wall_stop_1.1", "a red light's wall stands only where braking at 1.1 x |a_lon_min| could still stop "
+             "the ego (10 % optimistic)",
+             (Edit(SIGNALS, "b = b_max if ch != \"y\" else b_max / 2", "b = 1.1 * b_max if ch != \"y\" else b_max / 2", 1),),
+             tests=("tests/sim/test_signals.py::test_red_stops_the_ego_wherever_its_strongest_braking_still_can",)),
 )
 
 

@@ -19,6 +19,15 @@ TICK_S = 0.1
 CLEARANCE_M = 0.3   # margin kept around the ego footprint against observed vehicles [m]
 
 
+def stops_before(state: EgoState, stop_s: float, limits) -> bool:
+    """Whether the ego's front, braking at ``limits.a_lon_min`` from ``state``, comes to rest
+    at or before route arc length ``stop_s`` (always, for inf)."""
+    if stop_s == math.inf:
+        return True
+    v = state.v_lon
+    return state.s + limits.length / 2 + v * v / (-2.0 * limits.a_lon_min) <= stop_s
+
+
 class EdgeChecker:
     """Checks edges of one search against the obstacles predicted at every 0.1 s tick
     (boxes for the whole horizon are predicted once per search)."""
@@ -58,11 +67,7 @@ class EdgeChecker:
         light) from ``end``. Along an edge of constant acceleration above the strongest
         braking the point where a full stop would end only moves forward, so the end state
         decides for the whole edge."""
-        stop_s = self.obs.stop_s
-        if stop_s == math.inf:
-            return True
-        v = end.v_lon
-        return end.s + self.ctx.limits.length / 2 + v * v / (-2.0 * self.ctx.limits.a_lon_min) <= stop_s
+        return stops_before(end, self.obs.stop_s, self.ctx.limits)
 
     def clear_reference(self, start: EgoState, action, end: EgoState) -> bool:
         """Slow numpy/SAT version of ``clear``."""

@@ -207,3 +207,20 @@ def test_hidden_vehicles_are_assumed_to_run_red_lights():
 
     # the other model is refused (a one-line input error: tests/scenarios/test_loader.py)
     assert ODD().hidden_obey_signals is False
+
+
+def test_a_plan_state_passes_the_stop_line_bound_exactly_when_full_braking_stops_it_in_time():
+    """The bound every plan state must meet at a red light, at its closed-form boundary: the
+    front plus the full-braking distance v^2 / (2 |a_lon_min|) reaches stop_s. A bound that
+    credits even 5 % more braking accepts the states just outside."""
+    from occsim.game.ego import EgoState
+    from occsim.planning.clearance import stops_before
+
+    stop_s = 200.0
+    for v in (2.0, 8.0, 14.0, 20.0):
+        s_edge = stop_s - LIMITS.length / 2 - v * v / (-2.0 * LIMITS.a_lon_min)
+        assert stops_before(EgoState(s=s_edge - 0.01, l=0.0, v_lon=v), stop_s, LIMITS)
+        # 5 % more braking would stop it short: still refused
+        outside = s_edge + 0.05 * v * v / (-2.0 * LIMITS.a_lon_min) * 0.9
+        assert not stops_before(EgoState(s=outside, l=0.0, v_lon=v), stop_s, LIMITS)
+    assert stops_before(EgoState(s=1e6, l=0.0, v_lon=30.0), float("inf"), LIMITS)

@@ -236,7 +236,7 @@ class Harness:
         retried. One still pending is inserted by SUMO once there is room, as any vehicle."""
         if self._inserting:
             present = set(self.ls.vehicle.getIDList()) | set(self.ls.simulation.getPendingVehicles())
-            for i in self._inserting - {int(v[7:]) for v in present if v.startswith("pursuer")}:
+            for i in [i for i in self._inserting if f"pursuer{i}" not in present]:
                 self._spawned.discard(i)
                 self.spawn_states.pop(i, None)
                 self.refused.add(i)

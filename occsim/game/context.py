@@ -108,7 +108,7 @@ class GameContext:
         slot = lane_slots(net, route, graph)
         vmax = np.array([odd.v_max(float(v)) for v in graph.speed_limit])
         t_total = mp.horizon_s + v_cap / -limits.a_lon_min + 1.0
-        paths = _paths(graph, vmax, t_total, odd)
+        paths = _paths(net, graph, vmax, t_total, odd)
         mp_s, mp_l, mp_ok, mp_off = _route_maps(route, graph, cross)
         lpx, lpy, lps, lvoff = _lane_polylines(graph)
         fp = np.zeros(KC.N_PARAMS)
@@ -211,9 +211,11 @@ class GameContext:
                 for p in range(kc.lane_path0[lane], kc.lane_path0[lane + 1])]
 
 
-def _paths(graph: LaneGraph, vmax: np.ndarray, t_total: float, odd: ODD) -> dict:
+def _paths(net: RoadNetwork, graph: LaneGraph, vmax: np.ndarray, t_total: float, odd: ODD) -> dict:
     """Every successor path from each lane, followed while a pursuer starting anywhere on the
-    first lane could still get there (length + top speed x total time + stopping distance)."""
+    first lane could still get there (length + top speed x total time + stopping distance).
+    ``path_run[p, q]`` is 1 where path lane q continues lane q - 1 as one physical lane
+    (``RoadNetwork.run_successor``): the follower duty carries over from one to the other."""
     all_paths: list[list[tuple[int, float]]] = []
     start = [0]
     for k in range(len(graph)):
@@ -236,12 +238,15 @@ def _paths(graph: LaneGraph, vmax: np.ndarray, t_total: float, odd: ODD) -> dict
     off = np.zeros((n, pmax))
     cnt = np.zeros(n, dtype=np.int64)
     vcap = np.zeros(n)
+    run = np.zeros((n, pmax), dtype=np.uint8)
     for i, p in enumerate(all_paths):
         cnt[i] = len(p)
         for q, (j, o) in enumerate(p):
             lane[i, q], off[i, q] = j, o
+            if q > 0 and net.run_successor(graph.lane_ids[p[q - 1][0]]) == graph.lane_ids[j]:
+                run[i, q] = 1
         vcap[i] = max(vmax[j] for j, _ in p)
-    return dict(path_lane=lane, path_off=off, path_n=cnt, path_vcap=vcap,
+    return dict(path_lane=lane, path_off=off, path_n=cnt, path_vcap=vcap, path_run=run,
                 lane_path0=np.array(start, dtype=np.int64))
 
 

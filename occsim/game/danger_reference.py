@@ -67,10 +67,20 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
     def speed_bound(u):
         return u if shield is None else max(u, shield.speed)
 
+    ids = ctx.graph.lane_ids
     for path in ctx.paths_of(lane):
         V = max(max(ctx.lane_vmax[j] for j, _ in path), v_hi, 0.0 if shield is None else shield.speed)
         f_lo, f_hi = p_lo + length, p_hi + length
-        follow: dict[int, tuple] = {}            # q -> (t_e, X_e, U_e, entrants, U_entry)
+        # q -> (t_e, X_e, U_e, entrants, U_entry, t_entry, entry point)
+        follow: dict[int, tuple] = {}
+        # the lanes that go on from the one before as one physical lane keep its followers
+        runs = {q for q in range(1, len(path)) if ctx.net.run_successor(ids[path[q - 1][0]]) == ids[path[q][0]]}
+
+        def entry_of(q):
+            # where vehicles enter the run of lanes that q belongs to on this path
+            while q in runs:
+                q -= 1
+            return path[q][1]
 
         def bound_now(n, state, base):
             x = base
@@ -84,26 +94,33 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
             lo_front = lowest_front(t0)
             up0 = bound_now(n, follow, highest_front(t0, V))
             for q, (j, off) in enumerate(path):
-                if ctx.lane_slot[j] < 0:
+                if ctx.lane_slot[j] < 0 or not occ.present[r, j, n] or q in follow:
                     continue
+                src = q - 1
+                while src >= 0 and src + 1 in runs and src not in follow:
+                    src -= 1
+                if src >= 0 and src + 1 in runs:
+                    follow[q] = follow[src]
+                elif occ.lo[r, j, n] <= occ.hi[r, j, n] and up0 < occ.lo[r, j, n] + off:
+                    entry = entry_of(q)
+                    u_ent = speed_bound(min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, entry - f_lo))))
+                    t_arr = max(t0, _time_to_cover(entry - f_hi, v_hi, a, V))
+                    if shield is not None and shield.speed > 0:
+                        t_arr = min(t_arr, max(t0, (entry - length - shield.front) / shield.speed))
+                    follow[q] = (t0, up0, speed_bound(min(V, v_hi + a * t0)), lo_front < entry, u_ent, t_arr, entry)
+            for q, (j, _) in enumerate(path):
                 if not occ.present[r, j, n]:
                     follow.pop(q, None)
-                elif q not in follow and occ.lo[r, j, n] <= occ.hi[r, j, n] and up0 < occ.lo[r, j, n] + off:
-                    u_ent = speed_bound(min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo))))
-                    t_arr = max(t0, _time_to_cover(off - f_hi, v_hi, a, V))
-                    if shield is not None and shield.speed > 0:
-                        t_arr = min(t_arr, max(t0, (off - length - shield.front) / shield.speed))
-                    follow[q] = (t0, up0, speed_bound(min(V, v_hi + a * t0)), lo_front < off, u_ent, t_arr)
             up1 = bound_now(n + 1, follow, highest_front(t1, V))
             for q, (j, off) in enumerate(path):
                 lo_, hi_ = occ.lo[r, j, n], occ.hi[r, j, n]
                 if lo_ > hi_:
                     continue
                 if q in follow:
-                    te, xe, ue, ent, uent, t_arr = follow[q]
+                    te, xe, ue, ent, uent, t_arr, entry = follow[q]
                     reach = xe + _follow(ue, t1 - te, a, d, V, delay)
                     if ent and t1 > t_arr:
-                        reach = max(reach, off + _follow(uent, t1 - t_arr, a, d, V, delay))
+                        reach = max(reach, entry + _follow(uent, t1 - t_arr, a, d, V, delay))
                     if reach >= lo_ + off:
                         return True
                 elif lo_front <= hi_ + off + length and up1 >= lo_ + off:
@@ -116,18 +133,19 @@ def box_danger_reference(ctx, occ: RolloutOccupancy, r: int, lane: int, p_lo: fl
                 continue
             if ctx.lane_slot[j] >= 0 and occ.present[r, j, nf]:
                 if q in follow:
-                    te, xe, ue, ent, uent, _ = follow[q]
+                    te, xe, ue, ent, uent, _, entry = follow[q]
                     reach = xe + _follow(ue, math.inf, a, d, V, delay)
                     if ent:
-                        reach = max(reach, off + _follow(uent, math.inf, a, d, V, delay))
+                        reach = max(reach, entry + _follow(uent, math.inf, a, d, V, delay))
                     if reach >= lo_ + off:
                         return True
                     continue
                 if upf < lo_ + off:
                     reach = upf + _follow(speed_bound(min(V, v_hi + a * tf)), math.inf, a, d, V, delay)
-                    if lowest_front(tf) < off:
-                        u2 = speed_bound(min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, off - f_lo))))
-                        reach = max(reach, off + _follow(u2, math.inf, a, d, V, delay))
+                    entry = entry_of(q)
+                    if lowest_front(tf) < entry:
+                        u2 = speed_bound(min(V, math.sqrt(v_hi ** 2 + 2 * a * max(0.0, entry - f_lo))))
+                        reach = max(reach, entry + _follow(u2, math.inf, a, d, V, delay))
                     if reach >= lo_ + off:
                         return True
                     continue

@@ -37,6 +37,7 @@ from occsim.game.ego import EgoLimits
 from occsim.game.kernels.occupancy import occupancy_base_kernel
 from occsim.game.route_grid import RouteGrid, cell_pieces
 from occsim.road.lane_graph import LaneGraph
+from occsim.road.lanes import runs_on
 from occsim.road.route import Route
 
 
@@ -122,6 +123,19 @@ def _lane_segments(graph: LaneGraph):
     return out_seg, out_jv
 
 
+def run_ends(graph: LaneGraph) -> tuple[np.ndarray, np.ndarray]:
+    """(open start, open end) per lane of the graph (uint8): 1 where the lane continues from,
+    or into, another lane of the graph as one physical lane (``lanes.runs_on``)."""
+    start = np.zeros(len(graph), dtype=np.uint8)
+    end = np.zeros(len(graph), dtype=np.uint8)
+    for k, lane in enumerate(graph.lanes):
+        for j in graph.successors[k]:
+            if runs_on(lane, graph.lanes[j]):
+                end[k] = 1
+                start[j] = 1
+    return start, end
+
+
 def body_margins(graph: LaneGraph, design_length: float = 5.0, design_width: float = 2.0) -> np.ndarray:
     """(K,) how far [m] a rectangular vehicle (design size) following a curved lane reaches
     beyond the lane section of its nominal arc-length span: (L/2)(W/2) times the lane's largest
@@ -153,7 +167,8 @@ def build_occupancy_tables(route: Route, graph: LaneGraph, grid: RouteGrid, limi
     pcert = np.full(shape, np.inf, dtype=np.float32)
     occupancy_base_kernel((cx, cy, hd, r_piece, r_trans, grid.psi_centres()), (hl, hw, presence_margin),
                           tuple(seg[n] for n in ("lane", "x", "y", "tx", "ty", "len", "s", "hw")),
-                          tuple(jv[n] for n in ("lane", "x", "y", "s", "hw")), (plo, phi, ppres, pcert))
+                          tuple(jv[n] for n in ("lane", "x", "y", "s", "hw")), run_ends(graph),
+                          (plo, phi, ppres, pcert))
     # a cell is the union of its pieces: touched where any piece is, present and certainly
     # covering only what every piece is / covers
     cshape = (nk, grid.n_s, grid.n_l, grid.n_psi)

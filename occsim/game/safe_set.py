@@ -7,7 +7,8 @@ every *foe* lane area; it has no lateral motion; braking at its limit its stoppi
 in such cells; it keeps a safe distance behind its observed leader in that slot, both braking
 to a stop (the leader at the ODD's d_obs, from its predicted speed); and it is far enough into
 the lane under its rear that a follower entering that lane at top speed can stop behind it
-(``entry_distance``). The known policy that keeps the ego in Ω is that full stop: standing
+(``entry_distance``), counted from the start of the unbranched run of lanes it belongs to
+(``run_entry_distance``: the follower duty holds along such a run). The known policy that keeps the ego in Ω is that full stop: standing
 clear of every lane on which another vehicle could drive into its footprint, only a follower
 in its own lanes can reach it, and a follower brakes.
 
@@ -189,9 +190,9 @@ class SafeSetTable:
             hit_feet, _ = shapely.STRtree(foes).query(feet, predicate="intersects")
             clear[hit_feet] = False
         s_lo = grid.s0 + ii * grid.ds
-        # a follower entering the lane under the ego's rear at its top speed must be able to
-        # stop behind the ego (the follower rule binds only once it is in that lane, one tick
-        # late at worst)
+        # a follower entering the run of lanes under the ego's rear at its top speed must be
+        # able to stop behind the ego (the follower rule binds only once it is in that run, one
+        # tick late at worst)
         rear = s_lo - hl - grow[ii, jj]
         for b in sorted(set(slots.values())):
             lanes = [lid for lid, q in slots.items() if q == b]
@@ -201,7 +202,7 @@ class SafeSetTable:
             entry_ok = np.zeros(len(ii), dtype=bool)
             for start, lane in spans:
                 under = (rear >= start) & (rear < start + lane.length)
-                need = start + entry_distance(net, lane.id, odd, follower_delay)
+                need = start + run_entry_distance(net, lane.id, odd, follower_delay)
                 entry_ok |= under & (rear >= need)
             ok = shapely.within(feet, area) & clear & entry_ok
             valid[ii[ok], jj[ok]] = 1
@@ -276,6 +277,16 @@ def entry_distance(net: RoadNetwork, lane_id: str, odd: ODD, follower_delay: flo
     return run + v1 * v1 / (2 * odd.d_max) + margin
 
 
+def run_entry_distance(net: RoadNetwork, lane_id: str, odd: ODD, follower_delay: float) -> float:
+    """How far into a lane [m] a follower must be able to stop behind the ego: the entry
+    distance of the unbranched run of lanes it belongs to (``RoadNetwork.run_head``), less the
+    run's length before the lane. Only at the run's head can a vehicle enter it unbound; further
+    on, the follower duty already holds (docs/DESIGN.md §1.2). Negative where the whole lane is
+    far enough in."""
+    head, back = net.run_head(lane_id)
+    return entry_distance(net, head, odd, follower_delay) - back
+
+
 def inv_safe_state(ego: EgoState, observed, ctx) -> bool:
     """InvSafeState: is the ego state in Ω given the observed vehicles (a GameContext ``ctx``)."""
     ok, _ = ctx.call(omega_ok, ctx.kernel, ctx.kernel_observed(observed, ego.t), float(ego.s), float(ego.l),
@@ -329,7 +340,7 @@ def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> 
     rear = ego.s - lim.length / 2
     under = [lid for lid, b in own.items() if b == slot
              and lane_start_s(net, route, lid) <= rear < lane_start_s(net, route, lid) + net.lane(lid).length]
-    if not under or all(rear < lane_start_s(net, route, lid) + entry_distance(net, lid, ctx.odd, ctx.danger.follower_delay)
+    if not under or all(rear < lane_start_s(net, route, lid) + run_entry_distance(net, lid, ctx.odd, ctx.danger.follower_delay)
                         for lid in under):
         return False
     if observed is None:

@@ -49,6 +49,12 @@ class Lane:
         return self.centre.length
 
 
+def runs_on(a: Lane, b: Lane) -> bool:
+    """Does lane ``a`` continue into lane ``b`` as one physical lane: ``b`` its only successor,
+    and ``a`` the only predecessor of ``b`` (no branch, no merge between them)?"""
+    return a.successors == (b.id,) and b.predecessors == (a.id,) and a.id != b.id
+
+
 @dataclass(frozen=True, eq=False)
 class RoadNetwork:
     """All lanes of a network plus the junction areas.
@@ -87,6 +93,36 @@ class RoadNetwork:
         sidewalk or a bike lane); lane 0 when none does."""
         lanes = self.edge_lanes[edge_id]
         return next((l for l in lanes if self.lanes[l].allows_cars), lanes[0])
+
+    def run_successor(self, lane_id: str) -> str | None:
+        """The lane that ``lane_id`` continues into as one physical lane: its only successor,
+        when that lane has it as its only predecessor (no branch, no merge), as where SUMO splits
+        a road into edges at plain nodes. The follower duty holds along such a run
+        (docs/DESIGN.md §1.2): a vehicle on the lane can only drive on into the next one, and no
+        other vehicle can enter between them. None otherwise."""
+        succ = self.lanes[lane_id].successors
+        if len(succ) != 1 or succ[0] not in self.lanes:
+            return None
+        return succ[0] if runs_on(self.lanes[lane_id], self.lanes[succ[0]]) else None
+
+    def run_predecessor(self, lane_id: str) -> str | None:
+        """The lane ``lane_id`` continues as one physical lane (``run_successor``'s inverse)."""
+        pred = self.lanes[lane_id].predecessors
+        if len(pred) != 1 or pred[0] not in self.lanes:
+            return None
+        return pred[0] if self.run_successor(pred[0]) == lane_id else None
+
+    def run_head(self, lane_id: str) -> tuple[str, float]:
+        """(first lane of the run that ``lane_id`` belongs to, the run's length [m] before
+        ``lane_id`` starts): where vehicles can enter the run from elsewhere."""
+        head, back, seen = lane_id, 0.0, {lane_id}
+        while True:
+            prev = self.run_predecessor(head)
+            if prev is None or prev in seen:   # a ring of runs has no entry: stop anywhere
+                return head, back
+            seen.add(prev)
+            head = prev
+            back += self.lanes[prev].length
 
     def connecting_lane(self, from_lane: str, to_edge: str) -> list[str]:
         """The chain of internal lanes leading from ``from_lane`` onto ``to_edge``, plus the

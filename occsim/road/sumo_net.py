@@ -60,7 +60,7 @@ def load_network(net_file: str | Path) -> RoadNetwork:
             opp = (neigh if isinstance(neigh, str) else neigh.getID()) if neigh else None
             lanes[lid] = Lane(
                 id=lid, edge_id=edge.getID(), index=idx,
-                centre=_centre(net, shape, float(ln.getLength()), pred.get(lid, []), succ.get(lid, [])),
+                centre=_centre(net, shape, pred.get(lid, []), succ.get(lid, [])),
                 width=float(ln.getWidth()),
                 speed_limit=float(ln.getSpeed()),
                 successors=tuple(dict.fromkeys(succ.get(lid, []))),
@@ -78,11 +78,18 @@ def load_network(net_file: str | Path) -> RoadNetwork:
     return RoadNetwork(lanes=lanes, junction_shapes=junctions, edge_lanes=edge_lanes, signal_links=signal_links)
 
 
-def _centre(net, shape: np.ndarray, length: float, preds: list[str], succs: list[str]) -> Polyline:
+#: Length of the stand-in for a lane whose shape points are all equal [m].
+DEGENERATE_PIECE_M = 0.01
+
+
+def _centre(net, shape: np.ndarray, preds: list[str], succs: list[str]) -> Polyline:
     """The lane's centreline; a shape SUMO accepts with all its points equal (a zero-length
-    internal lane: real networks have them) becomes a straight piece of the lane's own length
-    (at least 1 cm) from that point, along the end of a lane leading into it or else the start
-    of one leaving it (along +x with neither)."""
+    internal lane: real networks have them) becomes a straight piece 1 cm long from that point,
+    along the end of a lane leading into it or else the start of one leaving it (along +x with
+    neither). Not the lane's declared length (often 0.1 m): SUMO draws the lanes before and
+    after it as meeting at that point, and a longer piece would put everything downstream of it
+    that much further along a lane path than it is on the road (a follower on the lane before
+    would be modelled that much further from an ego on the lane after)."""
     try:
         return Polyline.from_points(shape)
     except ValueError:
@@ -98,7 +105,7 @@ def _centre(net, shape: np.ndarray, length: float, preds: list[str], succs: list
         break
     heading = 0.0 if heading is None else heading
     p = shape[0]
-    step = max(length, 0.01)
+    step = DEGENERATE_PIECE_M
     q = p.copy()
     q[0] += step * np.cos(heading)
     q[1] += step * np.sin(heading)

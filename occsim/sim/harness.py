@@ -273,8 +273,8 @@ class Harness:
         lane_id = self.ls.vehicle.getLaneID(vid)
         if lane_id not in self.net.lanes:
             return None
-        return pursuer_rules.follower_view(self.net.lane(lane_id), self.ls.vehicle.getLanePosition(vid), snap.ego,
-                                           self.scenario.ego.length_m, self.scenario.ego.width_m)
+        return pursuer_rules.run_follower_view(self.net, lane_id, self.ls.vehicle.getLanePosition(vid), snap.ego,
+                                               self.scenario.ego.length_m, self.scenario.ego.width_m)
 
     def _drive_pursuers(self, t: float, snap: Snapshot | None) -> None:
         ls = self.ls

@@ -9,7 +9,7 @@ import numpy as np
 
 from occsim.odd import ODD
 from occsim.road.footprint import rectangle_corners
-from occsim.road.lanes import Lane
+from occsim.road.lanes import Lane, RoadNetwork
 from occsim.scenarios.model import Behaviour, PursuerSpec
 
 
@@ -98,3 +98,32 @@ def follower_view(lane: Lane, lane_pos_3d: float, ego, ego_length: float, ego_wi
     if gap < -0.5:
         return None
     return FollowerView(gap=gap, ego_speed=ego.speed * math.cos(ego.yaw - heading))
+
+
+#: How far ahead along a run of lanes a pursuer looks for the ego [m]: beyond any stopping
+#: distance in the ODD, so the duty is never missed where it could bind.
+RUN_LOOKAHEAD_M = 250.0
+
+
+def run_follower_view(net: RoadNetwork, lane_id: str, lane_pos_3d: float, ego, ego_length: float,
+                      ego_width: float) -> FollowerView | None:
+    """``follower_view`` along the unbranched run of lanes that ``lane_id`` continues into
+    (``RoadNetwork.run_successor``): a vehicle behind the ego on such a run is its follower
+    even where SUMO splits the road into edges (docs/DESIGN.md §1.2), which is what the danger
+    zone assumes."""
+    lane = net.lane(lane_id)
+    view = follower_view(lane, lane_pos_3d, ego, ego_length, ego_width)
+    if view is not None:
+        return view
+    ahead = lane.length - float(lane.centre.from_3d_length(lane_pos_3d))
+    seen = {lane_id}
+    nxt = net.run_successor(lane_id)
+    while nxt is not None and nxt not in seen and ahead < RUN_LOOKAHEAD_M:
+        seen.add(nxt)
+        view = follower_view(net.lane(nxt), 0.0, ego, ego_length, ego_width)
+        if view is not None:
+            return FollowerView(gap=view.gap + ahead, ego_speed=view.ego_speed)
+        ahead += net.lane(nxt).length
+        nxt = net.run_successor(nxt)
+    return None
+

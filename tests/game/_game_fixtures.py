@@ -4,6 +4,7 @@ shadows, and a vectorised pursuit simulator with exact rectangle overlap."""
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
@@ -24,9 +25,28 @@ def context(scene: str, d_obs: float | None = None) -> GameContext:
     """The game context of a scene, on the default ODD or with its ``d_obs`` replaced."""
     from occsim.odd import ODD
 
-    name, edges = SCENES[scene]
-    net = load_network(NETS / name / f"{name}.net.xml")
+    if scene == "ramp":
+        net = load_network(ramp_demo_net())
+        edges = RAMP_ROUTE
+    else:
+        name, edges = SCENES[scene]
+        net = load_network(NETS / name / f"{name}.net.xml")
     return GameContext.build(net, build_route(net, edges), odd=ODD(d_obs=d_obs))
+
+
+# SUMO's ramp demo (in the eclipse-sumo wheel): an on-ramp that SUMO splits into short edges,
+# joined by runs of lanes (gneE15 -> :gneJ16_0 -> gneE17 -> :gneJ14_0) and then merging
+RAMP_ROUTE = ["gneE15", "gneE17", "gneE18", "gneE13", "gneE14", "gneE7"]
+
+
+def ramp_demo_net():
+    import sumo
+    import pytest
+
+    path = Path(sumo.SUMO_HOME) / "tools" / "game" / "ramp" / "ramp.net.xml"
+    if not path.exists():
+        pytest.skip("this eclipse-sumo wheel ships no tools/game/ramp demo")
+    return path
 
 
 def shadows(ctx: GameContext, rows) -> ShadowArrays:
@@ -154,6 +174,16 @@ def random_strategies(rng, n: int, t: np.ndarray, a_max: float, d_max: float) ->
     return np.take_along_axis(level, seg, axis=1)
 
 
+def _run_behind(ctx: GameContext, j: int) -> list[int]:
+    """Graph indices of the lanes before lane j on its unbranched run (nearest first)."""
+    out, lid = [], ctx.graph.lane_ids[j]
+    while True:
+        lid = ctx.net.run_predecessor(lid)
+        if lid is None or lid not in ctx.graph.lane_ids or ctx.graph.index(lid) in out + [j]:
+            return out
+        out.append(ctx.graph.index(lid))
+
+
 def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank, pid: np.ndarray,
                      front0: np.ndarray, v0: np.ndarray, length: np.ndarray, width: np.ndarray,
                      accel: np.ndarray, vcap: np.ndarray, dt: float, t_end: np.ndarray,
@@ -164,7 +194,8 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     Pair i: the ego from ego0[i] executing man[i] (a Manoeuvre, closed form) until t_end[i];
     a pursuer on path pid[i] of ``bank`` with front at front0[i], speed v0[i], body
     length/width, speed cap vcap[i]; strategies accel[i] (S, T), sampled every dt. The
-    follower rule of docs/DESIGN.md §1.2: while the pursuer's front is in one of the ego's route lanes,
+    follower rule of docs/DESIGN.md §1.2: while the pursuer's front is in one of the ego's route lanes
+    (or in a lane before it on its unbranched run),
     the ego's centre lies within that lane's half width plus half its own width, and the ego's
     rearmost corner is ahead of the pursuer's front, the pursuer brakes at d_max whenever going
     on for a step would leave it unable to stop before the ego's own stopping point at d_max
@@ -196,6 +227,8 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
     rear_e = S - (lim.length / 2 * np.cos(psi) + lim.width / 2 * np.abs(np.sin(psi))) - 0.15
     own = [(ctx.graph.index(lid), float(ctx.route.lane_start_s[q])) for q, lid in enumerate(ctx.route.lane_ids)
            if lid in ctx.graph.lane_ids]
+    # the lanes behind each route lane on its unbranched run: their vehicles follow the ego there too
+    behind = {j: np.array([j] + _run_behind(ctx, j)) for j, _ in own}
     pid = pid[:, None]
     x = np.repeat(front0[:, None], n_strat, axis=1).astype(float)
     v = np.repeat(v0[:, None], n_strat, axis=1).astype(float)
@@ -226,7 +259,7 @@ def simulate_pursuit(ctx: GameContext, ego0: list[EgoState], man, bank: PathBank
                 & (S[:, k] <= start + float(ctx.graph.length[j])) & (t[k] <= t_end)
             off = bank.own_off[pid[:, 0], j][:, None]
             g = rear_e[:, k:k + 1] - start + off - x
-            m = (plane == j) & ego_in[:, None] & (g >= 0) & np.isfinite(off)
+            m = np.isin(plane, behind[j]) & ego_in[:, None] & (g >= 0) & np.isfinite(off)
             duty |= m
             gap = np.where(m, np.minimum(gap, g), gap)
         ve = VL[:, k:k + 1]

@@ -97,6 +97,17 @@ def _boundary_cases(scene: str, rng, n: int):
             rows = lambda e: [(lane, max(0.0, e - span), e, vh, False)]
             e = _bisect(lambda e: plan_safe(ego, shadows(ctx, rows(e)), obs, ctx), 2 * plen, 2000.0 - ego.s)
             rears, speeds = ([e - plen] * 3, [vh, 0.5 * vh, 0.0]) if e is not None else ([], [])
+        elif scene == "ramp":
+            # just past the joints of the ramp's first run of lanes (gneE15 ends at 231.1 m,
+            # gneE17 at 256.1 m), with a follower hidden on gneE15: bound across the joint
+            ego = EgoState(float(rng.uniform(226, 252)), 0.0, float(rng.uniform(0, 13.89)))
+            lane = "gneE15_0"
+            k = g.index(lane)
+            vh = 13.89 if rng.random() < 0.3 else float(rng.uniform(0, 13.89))
+            rows = lambda e: [(lane, max(0.0, e - 80.0), e, vh, False)]
+            e = _bisect(lambda e: plan_safe(ego, shadows(ctx, rows(e)), None, ctx), plen + 0.1,
+                        min(float(g.length[k]), ego.s - ctx.limits.length / 2))
+            rears, speeds = ([e - plen] * 3, [vh, 0.5 * vh, 0.0]) if e is not None else ([], [])
         else:
             ego = EgoState(float(rng.uniform(40, 560)), 0.0, float(rng.uniform(3, 30)))
             lane = "E0_0"
@@ -195,7 +206,7 @@ def _extremal_runs(scene: str, seed: int, n: int, shifts=(0.0,)):
 # per scene: how much closer a real capture must be (the game's own slack there, measured) and
 # how many of the cases must show one that close
 @pytest.mark.parametrize("scene,seed,n,closer,min_tight", [("junction", 1, 25, 2.5, 7), ("overtake", 2, 25, 8.0, 7),
-                                                           ("summit", 3, 25, 0.5, 9)])
+                                                           ("summit", 3, 25, 0.5, 9), ("ramp", 4, 20, 2.0, 7)])
 def test_extremal_pursuers_never_catch_what_plan_safe_accepts_at_its_boundary(scene, seed, n, closer, min_tight):
     """No extremal pursuer from the boundary catches a manoeuvre cleared for it, and the
     boundary is tight: in at least ``min_tight`` of the cases the same pursuers started

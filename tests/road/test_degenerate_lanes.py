@@ -20,7 +20,7 @@ def _ramp_dir() -> Path:
 def test_a_zero_length_internal_lane_becomes_a_short_piece_continuing_its_predecessor():
     import sumolib
 
-    from occsim.road.sumo_net import load_network
+    from occsim.road.sumo_net import DEGENERATE_PIECE_M, load_network
 
     path = _ramp_dir() / "ramp" / "ramp.net.xml"
     raw = sumolib.net.readNet(str(path), withInternal=True)
@@ -30,7 +30,8 @@ def test_a_zero_length_internal_lane_becomes_a_short_piece_continuing_its_predec
     assert len(degenerate) >= 3
     for lid, length in degenerate.items():
         ln = net.lane(lid)
-        assert ln.length == pytest.approx(length, abs=1e-6)  # the lane's own declared length
+        # 1 cm, not its declared length: the lanes before and after meet at its point on the road
+        assert ln.length == pytest.approx(DEGENERATE_PIECE_M, abs=1e-9) and length > ln.length
         pred = net.lane(ln.predecessors[0]).centre
         # it starts where its predecessor ends, heading the same way
         assert np.hypot(*(ln.centre.position(0.0) - pred.position(pred.length))) < 0.5
@@ -86,25 +87,29 @@ def test_a_sidewalk_as_lane_0_is_neither_the_ego_s_lane_nor_a_hidden_car_s(tmp_p
     assert not res.summary["collided"] and res.summary["progress_m"] > 20.0
 
 
-# The demo's on-ramp reaches the motorway through five short edges (gneE15 231 m, gneE17 25 m,
-# gneE18 80 m, gneE13 17 m, gneE14 23 m) that SUMO splits at plain nodes and merges. The
-# follower rule binds per SUMO lane, so a follower may speed up again when the ego enters the
-# next edge, and a stop there is in Ω only past the entrants' braking distance: Ω along the
-# ramp is a set of islands (l = 0: 17-231, 232-234, 249-254, 282-342, then none until 473 m,
-# 80 m into the motorway). From its stop 20 m before the first edge's end the hybrid finds no
-# plan that reaches the next island, and waits (measured over 30 s: progress 61 m of 310 and a
-# 22 s standstill on the bare network; 81 m with the demo's traffic, stopping at the first
-# edge's end). The baseline stops 17 m further on; the naive planner merges.
-@pytest.mark.xfail(strict=True, reason="the follower rule restarts at each of the ramp's short SUMO edges: "
-                   "Ω has islands 2-5 m long between them, and the hybrid waits before the first")
+# The demo's on-ramp reaches the motorway through short edges that SUMO splits at plain nodes
+# (gneE15 231 m, gneE17 25 m, gneE18 80 m, gneE13 17 m, gneE14 23 m), then an acceleration lane
+# (gneE7_0, 111 m, no successor: the ego must change into gneE7_1 on it). gneE15 -> gneE17 is one
+# run of lanes, so a follower there stays bound across the joint (RoadNetwork.run_successor), and
+# the hybrid now drives on past it. It stops 2 m short of gneJ14 (route s = 249 m, 99 m in 30 s
+# on the bare net, 103 m with the demo's traffic; it was 61 m, 20 m before gneE15's end, while the rule restarted at every SUMO lane): there a
+# second on-ramp (gneE16, 37 m, entirely hidden from the ego) merges into gneE18, so gneE18 starts
+# a new run, a car from gneE16 may enter behind the ego at 13.9 m/s unbound, and Ω holds no stop
+# from the merge (254 m) until its entry distance (282 m). From rest at 249 m no plan crosses those
+# 33 m: at every state inside them every escape is caught by some hidden car (the follower
+# entering gneE18, or the hidden gneE16 and gneE4). The baseline and the naive planner are not
+# held to it (the naive planner merges).
+@pytest.mark.xfail(strict=True, reason="measured: it stops 2 m before gneJ14, where a second, hidden on-ramp "
+                   "merges and Ω has no stop for the next 33 m (103 m of 310 in 30 s)")
 def test_on_the_ramp_demo_the_hybrid_merges_onto_the_motorway(tmp_path):
     from occsim.episode.loop import run_episode
     from occsim.scenarios.loader import load_scenario
 
     f = tmp_path / "ramp_merge.toml"
     f.write_text(f'network = "{_ramp_dir() / "ramp.sumocfg"}"\nduration_s = 30\n[ego]\n'
-                 'route = ["gneE15", "gneE17", "gneE18", "gneE13", "gneE14", "gneE7", "gneE8"]\n'
+                 'route = ["gneE15", "gneE17", "gneE18", "gneE13", "gneE14", "gneE7"]\n'
                  'start_s = 150.0\nstart_speed_mps = 13.0\ngoal_s = 460.0\n')
     res = run_episode(load_scenario(str(f)), "hybrid")
     assert not res.summary["collided"]
-    assert res.summary["goal_reached"]  # on the motorway, 65 m past the merge
+    assert res.summary["goal_reached"]   # 65 m into the acceleration lane gneE7_0 ...
+    assert res.trace["l"].max() > 2.5    # ... and out of it, into the motorway's right lane

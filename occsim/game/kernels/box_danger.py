@@ -7,7 +7,9 @@ when the two overlap. On an own-direction lane where the ego is certainly presen
 pursuer of the box behind it, the follower rule applies: contact there needs the front of the
 fastest, foremost follower braking from the start of the episode (or of a later entrant
 braking from the lane start) to reach the ego's rear. The rule's state per path lane is the
-record W.EP (rows EP_*).
+record W.EP (rows EP_*); a lane that continues the one behind it as one physical lane
+(``C.path_run``) takes over that lane's record, so the rule does not start afresh at every
+SUMO lane boundary of an unbranched road.
 
 A *bound* box (its vehicles, and the later entrants into its lane, have been bound by the
 follower duty since an earlier tick: docs/DESIGN.md §1.2, duty history) cannot catch a rollout
@@ -25,8 +27,8 @@ from numba import njit
 
 from occsim.game.kernels.context import P_A_ODD, P_D_OBS, P_D_ODD, P_DT, P_FOLLOW_DELAY
 from occsim.game.kernels.reach import dmax_, dmin_, follow_reach, shield_front, time_to_cover
-from occsim.game.kernels.records import (EP_ACTIVE, EP_ENTRANT_SPEED, EP_ENTRANT_T, EP_ENTRANTS, EP_FRONT,
-                                         EP_SPEED, EP_T, MI_N_STEPS, WIN_FIRST, WIN_LAST)
+from occsim.game.kernels.records import (EP_ACTIVE, EP_ENTRANT_SPEED, EP_ENTRANT_T, EP_ENTRANTS, EP_ENTRY,
+                                         EP_FRONT, EP_SPEED, EP_T, MI_N_STEPS, N_EP, WIN_FIRST, WIN_LAST)
 
 INF = np.inf
 
@@ -80,6 +82,15 @@ def held_in_lane(C, W, r, k):
 
 
 @njit(cache=True, inline="always")
+def run_start(C, pth, q):
+    """The first lane of path pth's run of lanes that ends at path lane q (q itself when its
+    lane does not continue the one before): where vehicles enter the run from elsewhere."""
+    while q > 0 and C.path_run[pth, q] == 1:
+        q -= 1
+    return q
+
+
+@njit(cache=True, inline="always")
 def path_window(C, W, r, pth):
     """First and last step at which rollout r touches a lane of path pth (last -1: none)."""
     n_first = 1 << 30
@@ -111,7 +122,7 @@ def caught_while_moving(C, W, r, pth, box, shield, V, n_first, n_last):
     x0hi = p_hi + plen
     npl = C.path_n[pth]
     # read for every step and path lane below: held in locals
-    path_lane, path_off, lane_slot = C.path_lane, C.path_off, C.lane_slot
+    path_lane, path_off, path_run, lane_slot = C.path_lane, C.path_off, C.path_run, C.lane_slot
     OLO, OHI, OPR, OCE, EP = W.OCC_LO, W.OCC_HI, W.OCC_PRES, W.OCC_CERT, W.EP
     for q in range(npl):
         EP[EP_ACTIVE, q] = 0.0
@@ -128,28 +139,43 @@ def caught_while_moving(C, W, r, pth, box, shield, V, n_first, n_last):
         for q in range(npl):
             if EP[EP_ACTIVE, q] > 0.0:
                 Xup0 = min(Xup0, OCE[r, path_lane[pth, q], n] + path_off[pth, q])
+        # the records start where the ego is now certainly present, then lapse where it is
+        # not: in that order, so that a lane the ego has just left still hands its record on
         for q in range(npl):
             j = path_lane[pth, q]
-            if lane_slot[j] < 0:
+            if lane_slot[j] < 0 or OPR[r, j, n] != 1 or EP[EP_ACTIVE, q] > 0.0:
                 continue
             off = path_off[pth, q]
-            if OPR[r, j, n] == 1:
-                if EP[EP_ACTIVE, q] == 0.0:
-                    lo = OLO[r, j, n]
-                    if lo <= OHI[r, j, n] and Xup0 < lo + off:
-                        EP[EP_ACTIVE, q] = 1.0
-                        EP[EP_T, q] = t0
-                        EP[EP_FRONT, q] = Xup0
-                        EP[EP_SPEED, q] = uhi0
-                        EP[EP_ENTRANTS, q] = 1.0 if xlo0 < off else 0.0
-                        EP[EP_ENTRANT_SPEED, q] = min(V, math.sqrt(v_hi * v_hi + 2 * a * max(0.0, off - x0lo)))
-                        # entrants cannot enter before the box's foremost state gets there
-                        EP[EP_ENTRANT_T, q] = max(t0, time_to_cover(off - x0hi, v_hi, a, V))
-                        if shielded:
-                            EP[EP_ENTRANT_SPEED, q] = max(EP[EP_ENTRANT_SPEED, q], sv)
-                            if sv > 0.0:
-                                EP[EP_ENTRANT_T, q] = min(EP[EP_ENTRANT_T, q], max(t0, (off - plen - sx) / sv))
-            else:
+            # the lane continues the ones behind it as one physical lane: the pursuers bound on
+            # the nearest of them with a record stay bound by it (docs/DESIGN.md §1.2); lanes
+            # too short for the ego ever to be certainly in them hold none and are passed over
+            src = q - 1
+            while src >= 0 and path_run[pth, src + 1] == 1 and EP[EP_ACTIVE, src] == 0.0:
+                src -= 1
+            if src >= 0 and path_run[pth, src + 1] == 1:
+                for e in range(N_EP):
+                    EP[e, q] = EP[e, src]
+                continue
+            lo = OLO[r, j, n]
+            if lo <= OHI[r, j, n] and Xup0 < lo + off:
+                # later entrants come in where the lane's run begins on this path; when the run
+                # goes back to the box's own lane, every pursuer of the box is a follower now
+                entry = path_off[pth, run_start(C, pth, q)]
+                EP[EP_ACTIVE, q] = 1.0
+                EP[EP_T, q] = t0
+                EP[EP_FRONT, q] = Xup0
+                EP[EP_SPEED, q] = uhi0
+                EP[EP_ENTRANTS, q] = 1.0 if xlo0 < entry else 0.0
+                EP[EP_ENTRANT_SPEED, q] = min(V, math.sqrt(v_hi * v_hi + 2 * a * max(0.0, entry - x0lo)))
+                # entrants cannot enter before the box's foremost state gets there
+                EP[EP_ENTRANT_T, q] = max(t0, time_to_cover(entry - x0hi, v_hi, a, V))
+                EP[EP_ENTRY, q] = entry
+                if shielded:
+                    EP[EP_ENTRANT_SPEED, q] = max(EP[EP_ENTRANT_SPEED, q], sv)
+                    if sv > 0.0:
+                        EP[EP_ENTRANT_T, q] = min(EP[EP_ENTRANT_T, q], max(t0, (entry - plen - sx) / sv))
+        for q in range(npl):
+            if OPR[r, path_lane[pth, q], n] != 1:
                 EP[EP_ACTIVE, q] = 0.0
         Xup1 = xhi1
         for q in range(npl):
@@ -167,7 +193,8 @@ def caught_while_moving(C, W, r, pth, box, shield, V, n_first, n_last):
             if EP[EP_ACTIVE, q] > 0.0:
                 F = EP[EP_FRONT, q] + follow_reach(EP[EP_SPEED, q], t1 - EP[EP_T, q], a, d, V, delay)
                 if EP[EP_ENTRANTS, q] > 0.0 and t1 > EP[EP_ENTRANT_T, q]:
-                    F = max(F, off + follow_reach(EP[EP_ENTRANT_SPEED, q], t1 - EP[EP_ENTRANT_T, q], a, d, V, delay))
+                    F = max(F, EP[EP_ENTRY, q] + follow_reach(EP[EP_ENTRANT_SPEED, q], t1 - EP[EP_ENTRANT_T, q],
+                                                              a, d, V, delay))
                 if F >= A:
                     return True
             elif xlo0 <= B and Xup1 >= A:
@@ -220,17 +247,18 @@ def caught_when_stopped(C, W, r, pth, box, shield, V, nf):
             if EP[EP_ACTIVE, q] > 0.0:
                 F = EP[EP_FRONT, q] + follow_reach(EP[EP_SPEED, q], INF, a, d, V, delay)
                 if EP[EP_ENTRANTS, q] > 0.0:
-                    F = max(F, off + follow_reach(EP[EP_ENTRANT_SPEED, q], INF, a, d, V, delay))
+                    F = max(F, EP[EP_ENTRY, q] + follow_reach(EP[EP_ENTRANT_SPEED, q], INF, a, d, V, delay))
                 if F >= A:
                     return True
                 continue
             if Xupf < A:
                 F = Xupf + follow_reach(uf, INF, a, d, V, delay)
-                if xlo_f < off:
-                    u2 = min(V, math.sqrt(v_hi * v_hi + 2 * a * max(0.0, off - x0lo)))
+                entry = path_off[pth, run_start(C, pth, q)]
+                if xlo_f < entry:
+                    u2 = min(V, math.sqrt(v_hi * v_hi + 2 * a * max(0.0, entry - x0lo)))
                     if shielded:
                         u2 = max(u2, sv)
-                    F = max(F, off + follow_reach(u2, INF, a, d, V, delay))
+                    F = max(F, entry + follow_reach(u2, INF, a, d, V, delay))
                 if F >= A:
                     return True
                 continue

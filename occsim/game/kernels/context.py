@@ -20,7 +20,7 @@ CONTEXT_FIELDS = (
     "lpx", "lpy", "lps", "lvoff", "lane_slot", "lane_vmax",
     "mp_s", "mp_l", "mp_ok", "mp_off",
     "LO", "HI", "PRES", "CERT", "off", "i0", "nw",
-    "path_lane", "path_off", "path_n", "path_vcap", "lane_path0")
+    "path_lane", "path_off", "path_n", "path_vcap", "path_run", "lane_path0")
 WORK_FIELDS = (
     "S", "L", "VLON", "VLAT", "mi", "mf", "RF", "RI", "TG", "TGO", "TGH",
     "OS", "OL", "OK", "OX", "OY", "OH", "OC", "OSN",

@@ -17,7 +17,7 @@ INF = np.inf
 
 
 @njit(cache=True)
-def occupancy_base_kernel(cells, body, segments, joins, out):
+def occupancy_base_kernel(cells, body, segments, joins, run_ends, out):
     """Per (lane, s-cell, l-cell, heading bin): the lane arc-length interval that any ego pose
     in the cell may touch (inflated), whether the ego is certainly in the lane, and the
     smallest arc length it certainly covers.
@@ -25,8 +25,11 @@ def occupancy_base_kernel(cells, body, segments, joins, out):
     ``cells`` = (cx, cy, heading, r_cell, r_trans, psi_centres): the cells' reference poses
     and radii [m, rad]; ``body`` = (half length, half width, presence margin) [m];
     ``segments`` = (lane, x, y, tx, ty, length, s, half width): the lanes' centre-line
-    segments; ``joins`` = (lane, x, y, s, half width): their turning vertices; ``out`` =
-    (lo, hi, present, cert), written in place.
+    segments; ``joins`` = (lane, x, y, s, half width): their turning vertices; ``run_ends`` =
+    (open start, open end) per lane: 1 where the lane is joined there to the lane it continues
+    from or into as one physical lane (``RoadNetwork.run_successor``), whose end cap then does
+    not end the ego's presence (a centre just past it is still in the same lane, and the
+    follower duty with it); ``out`` = (lo, hi, present, cert), written in place.
 
     Soundness: every footprint of the cell lies within ``r_cell`` of the reference rectangle,
     so a cross-section meeting one also lies within ``r_cell`` of the reference, which
@@ -37,6 +40,7 @@ def occupancy_base_kernel(cells, body, segments, joins, out):
     hl, hw, pres_margin = body
     seg_lane, seg_x, seg_y, seg_tx, seg_ty, seg_len, seg_s, seg_hw = segments
     jv_lane, jv_x, jv_y, jv_s, jv_hw = joins
+    open_start, open_end = run_ends
     out_lo, out_hi, out_pres, out_cert = out
     n_s, n_l = cx.shape
     n_psi = psi_c.shape[0]
@@ -83,9 +87,9 @@ def occupancy_base_kernel(cells, body, segments, joins, out):
                 # the lane's two flat end caps (segments are stored per lane, in order)
                 ue = min(max(uc, 0.0), seg_len[q])
                 dist[k] = min(dist[k], math.sqrt((uc - ue) ** 2 + wc * wc))
-                if (q == 0 or seg_lane[q - 1] != k) and uc < rt:
+                if (q == 0 or seg_lane[q - 1] != k) and uc < rt and open_start[k] == 0:
                     capped[k] = True
-                if (q == n_seg - 1 or seg_lane[q + 1] != k) and uc > seg_len[q] - rt:
+                if (q == n_seg - 1 or seg_lane[q + 1] != k) and uc > seg_len[q] - rt and open_end[k] == 0:
                     capped[k] = True
                 lim[k] = seg_hw[q] + hw - rt - pres_margin
                 for kp in range(n_psi):

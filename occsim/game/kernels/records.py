@@ -57,7 +57,8 @@ EP_SPEED = 3       # highest pursuer speed then [m/s]
 EP_ENTRANTS = 4    # 1.0 when pursuers may still enter the lane from behind
 EP_ENTRANT_SPEED = 5  # highest speed of an entrant at the lane start [m/s]
 EP_ENTRANT_T = 6   # earliest time an entrant gets there [s]
-N_EP = 7
+EP_ENTRY = 7       # where entrants enter: the start of the lane, or of the run it continues [m, path coordinate]
+N_EP = 8
 
 # -- boxes of pursuer states (shadow_boxes rows, the bisection stack W.STK rows)
 BOX_P_LO = 0       # lowest rear [m, lane arc length]

@@ -91,16 +91,19 @@ def test_a_sidewalk_as_lane_0_is_neither_the_ego_s_lane_nor_a_hidden_car_s(tmp_p
 # (gneE15 231 m, gneE17 25 m, gneE18 80 m, gneE13 17 m, gneE14 23 m), then an acceleration lane
 # (gneE7_0, 111 m, no successor: the ego must change into gneE7_1 on it). gneE15 -> gneE17 is one
 # run of lanes, so a follower there stays bound across the joint (RoadNetwork.run_successor), and
-# the hybrid now drives on past it. It stops 2 m short of gneJ14 (route s = 249 m, 99 m in 30 s
-# on the bare net, 103 m with the demo's traffic; it was 61 m, 20 m before gneE15's end, while the rule restarted at every SUMO lane): there a
-# second on-ramp (gneE16, 37 m, entirely hidden from the ego) merges into gneE18, so gneE18 starts
-# a new run, a car from gneE16 may enter behind the ego at 13.9 m/s unbound, and Ω holds no stop
-# from the merge (254 m) until its entry distance (282 m). From rest at 249 m no plan crosses those
-# 33 m: at every state inside them every escape is caught by some hidden car (the follower
-# entering gneE18, or the hidden gneE16 and gneE4). The baseline and the naive planner are not
-# held to it (the naive planner merges).
-@pytest.mark.xfail(strict=True, reason="measured: it stops 2 m before gneJ14, where a second, hidden on-ramp "
-                   "merges and Ω has no stop for the next 33 m (103 m of 310 in 30 s)")
+# the hybrid now drives on past it: 96 m in 30 s on the bare net, 103 m with the demo's traffic
+# (it was 61 m, stopping 20 m before gneE15's end, while the rule restarted at every SUMO lane).
+# It stops short of gneJ14 (route s = 246-254 m), where a second on-ramp (gneE4 -> gneE16, which
+# the motorway's off-ramp also feeds) merges into gneE18: a merge ends the run, so whatever comes
+# into gneE18 from either branch, the ego's own follower included, enters unbound, and Ω holds no
+# stop from the merge area (254 m) to its entry distance (282 m). Crossing those 28 m from rest,
+# every state is caught by some hidden vehicle: the follower entering gneE18, or the other ramp's
+# stream; a pursuer's speed cap along a lane path is the fastest lane of the whole path (33.3 m/s
+# on gneE13 further on), so such an entrant may come at up to 30 m/s. Tried in scratch copies,
+# neither carrying a bound follower's record over the merge nor capping an entrant's speed by the
+# lanes it has driven so far moved the stop (96 m with either). The naive planner merges.
+@pytest.mark.xfail(strict=True, reason="measured: it stops before gneJ14, where a second on-ramp merges and "
+                   "Ω has no stop for the next 28 m (103 m of 310 in 30 s)")
 def test_on_the_ramp_demo_the_hybrid_merges_onto_the_motorway(tmp_path):
     from occsim.episode.loop import run_episode
     from occsim.scenarios.loader import load_scenario

@@ -82,11 +82,13 @@ def next_speed(spec: PursuerSpec, age_s: float, speed: float, speed_limit: float
 def follower_view(lane: Lane, lane_pos_3d: float, ego, ego_length: float, ego_width: float) -> FollowerView | None:
     """What a vehicle on ``lane`` whose front is at SUMO lane position ``lane_pos_3d`` sees of
     the ego (``snapshot.EgoPose``) ahead of it in that lane, or None when the ego is not in the
-    lane (laterally, or heading another way) or not ahead of it. The gap runs to the ego's
+    lane (laterally, past its end, or heading another way) or not ahead of it. The gap runs to the ego's
     rearmost corner along the lane, which under yaw lies behind its centre less half its
     length."""
     s_e, l_e = lane.centre.project(np.array([ego.x, ego.y]))
-    if abs(float(l_e)) > lane.width / 2 + ego_width / 2:
+    # in the lane: the centre beside it, not on its straight extension past the end (there the
+    # ego is on a lane after it, where the rule holds only along a run: run_follower_view)
+    if abs(float(l_e)) > lane.width / 2 + ego_width / 2 or float(s_e) > lane.length:
         return None
     heading = float(lane.centre.heading(s_e))
     if math.cos(ego.yaw - heading) < 0.5:

@@ -94,3 +94,15 @@ def test_on_the_ramp_a_pursuer_sees_the_ego_across_the_zero_length_joint():
     assert view is not None and 0.0 < view.gap < RUN_LOOKAHEAD_M
     assert view.gap == pytest.approx(net.lane("gneE15_0").length - 200.0 + net.lane(":gneJ16_0_0").length
                                      + net.lane("gneE17_0").length + 6.0 - 4.5 / 2, abs=0.3)
+
+
+def test_the_view_ends_where_the_run_does(split_road):
+    """Past a merge the ego is on a new run: a vehicle still before the merge is not bound by
+    the rule (its lane's straight extension does not count as the lane either)."""
+    net = split_road
+    assert run_follower_view(net, "B2C_0", 50.0, _ego_at(net.lane("C2D_0"), 20.0), 4.5, 1.8) is None
+    ramp = _ramp()
+    ego = _ego_at(ramp.lane("gneE18_0"), 20.0)
+    assert run_follower_view(ramp, ":gneJ14_0_0", 4.0, ego, 4.5, 1.8) is None
+    # one on the same run as the ego is
+    assert run_follower_view(net, "A2B_0", 150.0, _ego_at(net.lane("B2C_0"), 30.0), 4.5, 1.8) is not None

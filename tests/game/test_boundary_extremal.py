@@ -99,8 +99,13 @@ def _boundary_cases(scene: str, rng, n: int):
             rears, speeds = ([e - plen] * 3, [vh, 0.5 * vh, 0.0]) if e is not None else ([], [])
         elif scene == "ramp":
             # just past the joints of the ramp's first run of lanes (gneE15 ends at 231.1 m,
-            # gneE17 at 256.1 m), with a follower hidden on gneE15: bound across the joint
-            ego = EgoState(float(rng.uniform(226, 252)), 0.0, float(rng.uniform(0, 13.89)))
+            # gneE17 at 256.1 m), with a follower hidden on gneE15: bound across the joint; or
+            # fast enough before the merge into gneE18 (264.9 m) to escape past it, where the
+            # run ends and the follower enters gneE18 unbound
+            if rng.random() < 0.6:
+                ego = EgoState(float(rng.uniform(226, 252)), 0.0, float(rng.uniform(0, 13.89)))
+            else:
+                ego = EgoState(float(rng.uniform(240, 253)), 0.0, float(rng.uniform(8, 13.89)))
             lane = "gneE15_0"
             k = g.index(lane)
             vh = 13.89 if rng.random() < 0.3 else float(rng.uniform(0, 13.89))

@@ -78,6 +78,7 @@ PLAN_SAFE = "occsim/game/kernels/plan_safe.py"
 DUTY = "occsim/hidden/follower_duty.py"
 CLEARANCE = "occsim/planning/clearance.py"
 SIGNALS = "occsim/game/signals.py"
+FIXTURES = "tests/game/_game_fixtures.py"
 
 MUTATIONS = (
     Mutation("accel_0.9", "PlanSafe's pursuer accelerates at 0.9 x a_max (box test, moving and stopped phases)",
@@ -103,6 +104,11 @@ MUTATIONS = (
              "the ego (10 % optimistic)",
              (Edit(SIGNALS, "b = b_max if ch != \"y\" else b_max / 2", "b = 1.1 * b_max if ch != \"y\" else b_max / 2", 1),),
              tests=("tests/sim/test_signals.py::test_red_stops_the_ego_wherever_its_strongest_braking_still_can",)),
+    Mutation("duty_per_sumo_lane", "the danger test keeps the follower duty along runs of lanes, but the pursuers it "
+             "is tried against honour it per SUMO lane only (the danger test outruns the ODD's adversaries)",
+             (Edit(FIXTURES, "m = np.isin(plane, behind[j]) & ego_in", "m = (plane == j) & ego_in", 1),),
+             tests=("tests/game/test_boundary_extremal.py::test_extremal_pursuers_never_catch_what_plan_safe_accepts_"
+                    "at_its_boundary[ramp-4-20-2.0-7]",)),
 )
 
 

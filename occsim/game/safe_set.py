@@ -8,8 +8,8 @@ in such cells; it keeps a safe distance behind its observed leader in that slot,
 to a stop (the leader at the ODD's d_obs, from its predicted speed); and it is far enough into
 the lane under its rear that a follower entering that lane at top speed can stop behind it
 (``entry_distance``), counted from the start of the unbranched run of lanes it belongs to
-(``run_entry_distance``: the follower duty holds along such a run). The known policy that keeps the ego in Ω is that full stop: standing
-clear of every lane on which another vehicle could drive into its footprint, only a follower
+(``run_entry_distance``: the follower duty holds along such a run). The known policy that keeps
+the ego in Ω is that full stop: standing clear of every lane on which another vehicle could drive into its footprint, only a follower
 in its own lanes can reach it, and a follower brakes.
 
 A foe lane is any lane of the network (internal lanes included) that is not one of the ego's
@@ -340,7 +340,8 @@ def inv_safe_state_reference(ego: EgoState, observed, ctx, n_path: int = 12) -> 
     rear = ego.s - lim.length / 2
     under = [lid for lid, b in own.items() if b == slot
              and lane_start_s(net, route, lid) <= rear < lane_start_s(net, route, lid) + net.lane(lid).length]
-    if not under or all(rear < lane_start_s(net, route, lid) + run_entry_distance(net, lid, ctx.odd, ctx.danger.follower_delay)
+    delay = ctx.danger.follower_delay
+    if not under or all(rear < lane_start_s(net, route, lid) + run_entry_distance(net, lid, ctx.odd, delay)
                         for lid in under):
         return False
     if observed is None:

@@ -82,9 +82,9 @@ def next_speed(spec: PursuerSpec, age_s: float, speed: float, speed_limit: float
 def follower_view(lane: Lane, lane_pos_3d: float, ego, ego_length: float, ego_width: float) -> FollowerView | None:
     """What a vehicle on ``lane`` whose front is at SUMO lane position ``lane_pos_3d`` sees of
     the ego (``snapshot.EgoPose``) ahead of it in that lane, or None when the ego is not in the
-    lane (laterally, past its end, or heading another way) or not ahead of it. The gap runs to the ego's
-    rearmost corner along the lane, which under yaw lies behind its centre less half its
-    length."""
+    lane (laterally, past its end, or heading another way) or not ahead of it. The gap runs to
+    the ego's rearmost corner along the lane, which under yaw lies behind its centre less half
+    its length."""
     s_e, l_e = lane.centre.project(np.array([ego.x, ego.y]))
     # in the lane: the centre beside it, not on its straight extension past the end (there the
     # ego is on a lane after it, where the rule holds only along a run: run_follower_view)
@@ -122,10 +122,11 @@ def run_follower_view(net: RoadNetwork, lane_id: str, lane_pos_3d: float, ego, e
     nxt = net.run_successor(lane_id)
     while nxt is not None and nxt not in seen and ahead < RUN_LOOKAHEAD_M:
         seen.add(nxt)
-        view = follower_view(net.lane(nxt), 0.0, ego, ego_length, ego_width)
+        nxt_lane = net.lane(nxt)
+        view = follower_view(nxt_lane, 0.0, ego, ego_length, ego_width)
         if view is not None:
             return FollowerView(gap=view.gap + ahead, ego_speed=view.ego_speed)
-        ahead += net.lane(nxt).length
+        ahead += nxt_lane.length
         nxt = net.run_successor(nxt)
     return None
 

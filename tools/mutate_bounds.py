@@ -79,6 +79,7 @@ DUTY = "occsim/hidden/follower_duty.py"
 CLEARANCE = "occsim/planning/clearance.py"
 SIGNALS = "occsim/game/signals.py"
 FIXTURES = "tests/game/_game_fixtures.py"
+SAFE_SET = "occsim/game/safe_set.py"
 
 MUTATIONS = (
     Mutation("accel_0.9", "PlanSafe's pursuer accelerates at 0.9 x a_max (box test, moving and stopped phases)",
@@ -104,6 +105,12 @@ MUTATIONS = (
              "the ego (10 % optimistic)",
              (Edit(SIGNALS, "b = b_max if ch != \"y\" else b_max / 2", "b = 1.1 * b_max if ch != \"y\" else b_max / 2", 1),),
              tests=("tests/sim/test_signals.py::test_red_stops_the_ego_wherever_its_strongest_braking_still_can",)),
+    Mutation("entry_0.9", "Ω's entry distance (where an unbound follower entering a run of lanes can stop behind "
+             "the ego) is 0.9 x the true one",
+             (Edit(SAFE_SET, "    return entry_distance(net, head, odd, follower_delay) - back",
+                   "    return 0.9 * entry_distance(net, head, odd, follower_delay) - back", 1),),
+             tests=("tests/road/test_lane_runs.py::test_omega_starts_where_an_unbound_entrant_can_stop_behind_the_ego_"
+                    "and_runs_on_through_a_run",)),
     Mutation("duty_per_sumo_lane", "the danger test keeps the follower duty along runs of lanes, but the pursuers it "
              "is tried against honour it per SUMO lane only (the danger test outruns the ODD's adversaries)",
              (Edit(FIXTURES, "m = np.isin(plane, behind[j]) & ego_in", "m = (plane == j) & ego_in", 1),),

@@ -106,3 +106,34 @@ def test_the_view_ends_where_the_run_does(split_road):
     assert run_follower_view(ramp, ":gneJ14_0_0", 4.0, ego, 4.5, 1.8) is None
     # one on the same run as the ego is
     assert run_follower_view(net, "A2B_0", 150.0, _ego_at(net.lane("B2C_0"), 30.0), 4.5, 1.8) is not None
+
+
+def test_omega_starts_where_an_unbound_entrant_can_stop_behind_the_ego_and_runs_on_through_a_run():
+    """Closed form on the ramp demo: gneE18 starts a run (two ramps merge into it), so a
+    stopped ego is in Ω only once its rear is as far in as a car entering at the top speed can
+    stop: one follower delay at full acceleration, then full braking. Along a run the
+    requirement is counted from the run's head, so a stop just past the gneE15 -> gneE17 joint
+    is in Ω at once."""
+    from occsim.game.context import GameContext
+    from occsim.game.ego import EgoState
+    from occsim.game.safe_set import inv_safe_state
+    from occsim.road.route import build_route
+
+    net = _ramp()
+    route = build_route(net, ["gneE15", "gneE17", "gneE18", "gneE13", "gneE14", "gneE7"])
+    ctx = GameContext.build(net, route)
+    odd, delay, half = ctx.odd, ctx.danger.follower_delay, ctx.limits.length / 2
+    start = route.path_s("gneE18_0", 0.0)
+    lane = net.lane("gneE18_0")
+    v = max([lane.speed_limit] + [net.lane(p).speed_limit for p in lane.predecessors]) + odd.v_tol
+    v1 = v + odd.a_max * delay
+    stop = start + v * delay + 0.5 * odd.a_max * delay ** 2 + v1 * v1 / (2 * odd.d_max)
+    s = np.arange(start, start + 40.0, 0.05)
+    inside = [inv_safe_state(EgoState(float(x), 0.0, 0.0), None, ctx) for x in s]
+    assert any(inside)
+    first_rear = float(s[inside.index(True)]) - half
+    assert first_rear >= stop                     # sound: the entrant stops behind the ego
+    assert first_rear <= stop + 2.5               # and tight: table cells and a 0.5 m margin
+    # just past the run's joint: no entry requirement there (gneE15 is 231 m behind)
+    joint = route.path_s("gneE17_0", 0.0)
+    assert inv_safe_state(EgoState(joint + half + 1.0, 0.0, 0.0), None, ctx)

@@ -25,6 +25,7 @@ from occsim.game.context import GameContext
 from occsim.game.ego import EgoState
 from occsim.hidden.follower_duty import EgoOnLanes, ego_stopping_point
 from occsim.hidden.hidden_set import HiddenSet
+from occsim.game.kernels.binding import bound_row_kernel
 from occsim.hidden.kernels import BOUND_NO
 
 
@@ -65,21 +66,37 @@ def ego_on_lanes(ego: EgoState, lanes, ctx: GameContext) -> EgoOnLanes:
                       stop=np.array([ego_stopping_point(e, v, brake) for _, e in found], dtype=float), ego_brake=brake)
 
 
-def bind_followers(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) -> HiddenSet:
+def bind_followers(hidden: HiddenSet, ego: EgoState, ctx: GameContext, edge=None) -> HiddenSet:
     """``hidden`` with its follower flags set for the ego at ``ego`` (the tracker's update at
-    the ego's true pose, a planner node's at its planned pose). ``between``: as for
+    the ego's true pose, a planner node's at its planned pose). ``edge``: as for
     ``bound_row``."""
-    return hidden if len(hidden) == 0 else hidden.with_bound_row(bound_row(hidden, ego, ctx, between))
+    return hidden if len(hidden) == 0 else hidden.with_bound_row(bound_row(hidden, ego, ctx, edge))
 
 
-def bound_row(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) -> np.ndarray:
+def bound_row(hidden: HiddenSet, ego: EgoState, ctx: GameContext, edge=None) -> np.ndarray:
     """The follower flags of ``hidden`` for the ego at ``ego`` as the set's kernel row
     (``HiddenSet.bound_row``), without building the set: a planner's node builds one set per
-    distinct row. ``between``: the ego's poses since the flags were last set (a planning
-    edge's 0.1 s states before its end, as ``EgoState`` or (s, l, v_lon, v_lat) in plain
-    floats), or a function giving them (called
-    only when a flag could survive); a flag survives only on a lane the ego is certainly
-    present in at all of them (the duty ends when the ego leaves the lane)."""
+    distinct row. ``edge``: ``(start, a_lon, a_lat, n_between, tick)``, the state the flags
+    were last set at (``EgoState``), the edge's accelerations [m/s^2] and its ``n_between``
+    poses ``tick`` [s] apart after ``start`` and before ``ego``; a flag survives only on a
+    lane the ego is certainly present in at all of them (the duty ends when the ego leaves
+    the lane). One kernel call (``kernels.binding``); ``bound_row_reference`` is its plain
+    twin."""
+    if edge is None:
+        start, a_lon, a_lat, n_between, tick = ego, 0.0, 0.0, 0, 0.0
+    else:
+        start, a_lon, a_lat, n_between, tick = edge
+    model = hidden.model
+    return ctx.call(bound_row_kernel, ctx.kernel, hidden.state, model.cap,
+                    (float(ego.s), float(ego.l), float(ego.v_lon), float(ego.v_lat)),
+                    (float(start.s), float(start.l), float(start.v_lon), float(start.v_lat), float(a_lon),
+                     float(a_lat)), int(n_between), float(tick), float(model.odd.a_max), float(model.odd.d_max),
+                    float(ctx.danger.follower_delay), abs(float(ctx.limits.a_lon_min)))
+
+
+def bound_row_reference(hidden: HiddenSet, ego: EgoState, ctx: GameContext, between=()) -> np.ndarray:
+    """Plain twin of ``bound_row`` (``between``: the edge's poses as ``EgoState`` or (s, l,
+    v_lon, v_lat) in plain floats, or a function giving them)."""
     sh = hidden.as_arrays()
     own = sh.lane[ctx.lane_slot[sh.lane] >= 0]   # the duty binds in the ego's own direction only
     on = ego_on_lanes(ego, own, ctx) if len(own) else EgoOnLanes.nowhere(abs(float(ctx.limits.a_lon_min)))

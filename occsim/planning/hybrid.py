@@ -14,7 +14,6 @@ from occsim.game.ego import EgoState
 from occsim.game.follower_binding import bind_followers, bound_row
 from occsim.hidden.hidden_set import HiddenSet
 from occsim.planning.astar import Node, search
-from occsim.planning.lattice import lat_step, lon_step
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Observation, PlannerKind
 from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room, stop_line_room
@@ -99,18 +98,11 @@ class HybridPlanner(ModeMachinePlanner):
                     cleared = ctx.predicted_cleared(parent.state.s, parent.state.l, tau, obs.obstacles,
                                                     occluders_at(parent.k, tau))
                     sets.children = sets.prior.observe_then_step(cleared, dt, bodies_at(parent.k + 1))
-            # the follower flags along this edge (the duty needs the ego in the lane throughout)
-            def between():   # (s, l, v_lon, v_lat) every 0.1 s, the end excluded (the edge's kinematics)
-                p, a_lon, a_lat = parent.state, float(action[0]), float(action[1])
-                out = []
-                for q in range(1, n_sub):
-                    s1, v1 = lon_step(p.s, p.v_lon, a_lon, q * tick)
-                    l1, vl1 = lat_step(p.l, p.v_lat, a_lat, q * tick)
-                    out.append((s1, l1, v1, vl1))
-                return out
-
+            # the follower flags along this edge (the duty needs the ego in the lane throughout:
+            # its 0.1 s poses before the end)
+            edge = (parent.state, float(action[0]), float(action[1]), n_sub - 1, tick)
             # most children of a node share their flags: one set and one PlanSafe input per row
-            row = bound_row(sets.children, child, ctx.game, between) if len(sets.children) else None
+            row = bound_row(sets.children, child, ctx.game, edge) if len(sets.children) else None
             key = b"" if row is None else row.tobytes()
             got = sets.shadows.get(key)
             if got is None:

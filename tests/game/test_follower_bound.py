@@ -117,8 +117,9 @@ def test_flag_is_set_from_the_ego_pose_and_clears_when_the_ego_leaves_its_lane()
     assert left.as_arrays().bound.tolist() == [False, False]
     assert bind_followers(left, STOPPED, ctx).as_arrays().bound.tolist() == [True, False]
     # a planning edge that passes through the opposite lane drops the flags it held
-    assert bind_followers(held, STOPPED, ctx, between=[away]).as_arrays().bound.tolist() == [True, False]
-    assert bind_followers(held, STOPPED, ctx, between=[STOPPED]).as_arrays().bound.tolist() == [True, True]
+    # (an edge from ``away`` at rest: its one intermediate pose is ``away``)
+    assert bind_followers(held, STOPPED, ctx, (away, 0.0, 0.0, 1, 0.1)).as_arrays().bound.tolist() == [True, False]
+    assert bind_followers(held, STOPPED, ctx, (STOPPED, 0.0, 0.0, 1, 0.1)).as_arrays().bound.tolist() == [True, True]
 
 
 def test_present_lanes_reads_the_occupancy_tables_exactly():

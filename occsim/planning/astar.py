@@ -87,7 +87,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
            seeds: list[list[tuple[float, float]]] | None = None,
            tail_room: Callable[[EgoState], float] | None = None,
            v_cap_many: Callable[[np.ndarray], np.ndarray] | None = None,
-           stop_line: Callable[[EgoState], float] | None = None) -> SearchResult:
+           stop_line: Callable[[EgoState], float] | None = None, compiled=None) -> SearchResult:
     """Find the plan of ``spec.horizon_steps`` edges with the least cost.
 
     ``accept(parent, child_state, action)`` decides whether a child is admissible (collision
@@ -123,9 +123,12 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     the line within the tail would otherwise be worth the same progress, and a plan that waits
     and then accelerates (never carried out, since the next replan waits again) would win as
     often as one that moves now (``tail_cost``).
+
+    ``compiled`` (``compiled_search.CompiledSearch``): run the loop after the seeds as one
+    kernel call, with the same result; ``accept`` still checks the seeds.
     """
     return _Search(root, spec, actions, v_cap, a_max, accept, penalty, root_payload, max_expansions,
-                   max_checks, tail_room, v_cap_many, stop_line).run(seeds)
+                   max_checks, tail_room, v_cap_many, stop_line, compiled).run(seeds)
 
 
 #: Cost [m per s] of the time a plan would still need, past its horizon, to reach the next stop
@@ -157,11 +160,12 @@ class _Search:
     and its incumbent (the best complete plan so far, whose cost ``bound`` prunes the rest)."""
 
     def __init__(self, root, spec, actions, v_cap, a_max, accept, penalty, root_payload, max_expansions,
-                 max_checks, tail_room, v_cap_many, stop_line=None):
+                 max_checks, tail_room, v_cap_many, stop_line=None, compiled=None):
         self.t0 = time.perf_counter()
         self.root, self.spec, self.actions, self.a_max = root, spec, actions, a_max
         self.v_cap, self.v_cap_many, self.accept, self.penalty, self.tail_room = v_cap, v_cap_many, accept, penalty, tail_room
         self.stop_line = stop_line
+        self.compiled = compiled
         self.max_expansions, self.max_checks = max_expansions, max_checks
         self.dt = spec.step_s
         self.n_steps = spec.horizon_steps
@@ -265,6 +269,8 @@ class _Search:
 
     def run(self, seeds) -> SearchResult:
         self.seed_incumbent(seeds)
+        if self.compiled is not None:
+            return self.run_compiled()
         n_steps, spec, dt = self.n_steps, self.spec, self.dt
         heap = [(self.h(0, self.root), 0, self.start)]
         self.counter = 1
@@ -345,6 +351,16 @@ class _Search:
             # most pushed children are never popped: plain values until they are
             heapq.heappush(heap, (g + hh, self.counter, None, node, s1, l1, v1, vl1, a, g, ckey))
             self.counter += 1
+
+    def run_compiled(self) -> SearchResult:
+        got = self.compiled.run(self)
+        if got is None:
+            return self.result(self.incumbent, True)
+        rows, complete = got
+        node = None
+        for k, (state, action, g) in enumerate(rows):
+            node = self.start if k == 0 else Node(k=k, state=state, action=action, g=g, parent=node)
+        return self.result(node if len(rows) > 1 or complete else None, complete)
 
     def result(self, last: Node | None, complete: bool) -> SearchResult:
         nodes = tuple(last.path()) if last is not None else ()

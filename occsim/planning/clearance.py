@@ -62,6 +62,13 @@ class EdgeChecker:
         return bool(K.edge_clear(start.s, start.l, start.v_lon, start.v_lat, float(action[0]), float(action[1]),
                                  base, self._scene))
 
+    def kernel_check(self):
+        """``clear`` as the compiled search's node check (``_node_checks.EdgeCheck``)."""
+        from occsim.planning._node_checks import EdgeCheck
+
+        return EdgeCheck(self._scene, float(self.obs.stop_s), float(self.ctx.limits.length / 2),
+                         float(self.ctx.limits.a_lon_min), float(self.obs.t), float(TICK_S))
+
     def can_stop(self, end: EgoState) -> bool:
         """Whether the ego's front can still stop before the observation's ``stop_s`` (a red
         light) from ``end``. Along an edge of constant acceleration above the strongest
@@ -140,13 +147,25 @@ def stop_line_room(ctx: PlanningContext) -> Callable[[EgoState], float]:
     that has crossed it, and pays the same for the time it still needs to get there; with inf,
     a plan that waits and ends on the foe lane paid nothing and beat the plan that goes now
     and crosses it (the ego stood at the line of the second of two junctions for good)."""
+    return _room_to(ctx, stop_lines(ctx))
+
+
+def stop_lines(ctx: PlanningContext) -> np.ndarray:
+    """Per route grid cell, the route arc length of the stop line :func:`stop_line_room`
+    measures to [m] (inf: none ahead)."""
     end = ctx.game.safe.creep_end
     # an inf cell (on a foe lane, or clear up to the grid's end) takes the line of the first
     # finite cell ahead of it
     n = len(end)
     finite = np.where(np.isfinite(end), np.arange(n), n)
     first = np.minimum.accumulate(finite[::-1])[::-1]
-    return _room_to(ctx, np.where(first < n, np.asarray(end)[np.minimum(first, n - 1)], np.inf))
+    return np.where(first < n, np.asarray(end)[np.minimum(first, n - 1)], np.inf)
+
+
+def leader_poses(ctx: PlanningContext, o, t: float) -> list:
+    """Per observed vehicle of ``o``: its route (s, l, ok) predicted to time ``t`` and one
+    second later (what :func:`leader_room` measures a plan's room to)."""
+    return list(zip(ctx.game.observed_route_sl(o, t), ctx.game.observed_route_sl(o, t + 1.0)))
 
 
 def leader_room(ctx: PlanningContext, obs: Observation) -> Callable[[EgoState], float]:
@@ -165,8 +184,7 @@ def leader_room(ctx: PlanningContext, obs: Observation) -> Callable[[EgoState], 
 
     def room(state: EgoState) -> float:
         if state.t not in poses:
-            poses[state.t] = list(zip(ctx.game.observed_route_sl(o, state.t),
-                                      ctx.game.observed_route_sl(o, state.t + 1.0)))
+            poses[state.t] = leader_poses(ctx, o, state.t)
         best = math.inf
         for q, ((s, l, ok), (s1, _, ok1)) in enumerate(poses[state.t]):
             if not (ok and ok1) or abs(l - state.l) >= half_w + o.width[q] / 2:

@@ -14,6 +14,7 @@ from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Decision, Mode, Observation, Planner, PlannerKind, integrate
 from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room, stop_line_room
+from occsim.planning.compiled_search import CompiledSearch
 from occsim.planning.context import PlanningContext
 from occsim.planning.plan import Plan, follow
 
@@ -21,8 +22,10 @@ from occsim.planning.plan import Plan, follow
 class NaivePlanner(Planner):
     kind = PlannerKind.NAIVE
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, max_checks: int = 400):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 600, max_checks: int = 400,
+                 compiled: bool = True):
         super().__init__(ctx.limits)
+        self.compiled = compiled   # False: the Python search loop (the compiled one's reference)
         self.ctx = ctx
         self.plan: Plan | None = None
         self.t_replan = -np.inf
@@ -47,7 +50,8 @@ class NaivePlanner(Planner):
                      max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, obs, self._previous_actions(obs)),
                      tail_room=leader_room(ctx, edges.obs), v_cap_many=ctx.speed_limits,
-                     stop_line=stop_line_room(ctx))
+                     stop_line=stop_line_room(ctx),
+                     compiled=CompiledSearch(ctx, edges.obs, edges.kernel_check()) if self.compiled else None)
         self.last_info = res.info()
         return Plan.from_search(res, ctx.lattice.step_s)
 

@@ -17,7 +17,9 @@ from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Observation, PlannerKind
 from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room, stop_line_room
+from occsim.planning.compiled_search import CompiledSearch
 from occsim.planning.context import PlanningContext
+from occsim.planning.hybrid_compiled import hybrid_check
 from occsim.planning.mode_machine import ModeMachinePlanner
 from occsim.planning.plan import Plan
 from occsim.planning.threats import AdversaryReach, merge_shadows, observed_bodies
@@ -43,8 +45,10 @@ class HybridPlanner(ModeMachinePlanner):
     kind = PlannerKind.HYBRID
     claims_safe = True  # Theorem 1 verifies every executed tick (docs/DESIGN.md §1.8)
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 2000, max_checks: int = 100):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 2000, max_checks: int = 100,
+                 compiled: bool = True):
         super().__init__(ctx)
+        self.compiled = compiled   # False: the Python search loop (the compiled one's reference)
         self.max_expansions = max_expansions
         self.max_checks = max_checks
 
@@ -119,6 +123,8 @@ class HybridPlanner(ModeMachinePlanner):
                      max_expansions=self.max_expansions, max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, obs, self._previous_actions(obs), slow_then_go=True),
                      tail_room=leader_room(ctx, obs), v_cap_many=ctx.speed_limits,
-                     stop_line=stop_line_room(ctx))
+                     stop_line=stop_line_room(ctx),
+                     compiled=CompiledSearch(ctx, obs, hybrid_check(ctx, obs, edges, reach, n_sub - 1, tick))
+                     if self.compiled else None)
         self.last_info = res.info()
         return Plan.from_search(res, dt)

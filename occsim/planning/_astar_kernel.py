@@ -4,11 +4,11 @@ kernel too (``_node_checks.check_node``).
 
 Reference: ``astar._Search.run`` and ``expand``, with the same arithmetic in the same order
 and the same tie-breaking (a push counter), so both return the same plan, bit for bit
-(``tests/planning/test_astar_kernel.py``). The seeds stay in Python: the kernel starts from
-their incumbent's cost and check count.
+(``tests/planning/test_astar_kernel.py``).
 
 A node is a slot of the node store (``_node_store``). A pushed child takes a slot at once
-(its values are all it has until it is popped and checked).
+(its values are all it has until it is popped and checked). The seeds come first, as in the
+Python search; their plans' kinematics and costs are still computed in Python.
 """
 
 from __future__ import annotations
@@ -28,10 +28,9 @@ from occsim.planning._node_store import (F_ALAT, F_ALON, F_G, F_L, F_S, F_T, F_V
 
 # what the kernel returns as the plan (``status``)
 RES_POPPED = 0       # a complete node was popped (horizon 0)
-RES_INCUMBENT = 1    # the best complete plan the kernel found
-RES_SEED = 2         # nothing beat the seeds' incumbent: the caller's plan stands
-RES_PARTIAL = 3      # no complete plan: the deepest cheapest checked node
-RES_NONE = 4         # not even one checked node past the root
+RES_INCUMBENT = 1    # the best complete plan found (a seed's or the loop's)
+RES_PARTIAL = 2      # no complete plan: the deepest cheapest checked node
+RES_NONE = 3         # not even one checked node past the root
 
 # What stays fixed over one search besides ``SearchStep``: the speed limit, the lane
 # penalties, the tail's credit (``astar._Search.tail_cost``) and the budgets.
@@ -63,6 +62,7 @@ class SearchEnv(structref.StructRefProxy):
 structref.define_proxy(SearchEnv, SearchEnvType, list(ENV_FIELDS))
 
 _KEY = types.UniTuple(types.int64, 5)
+_SEEN = types.Tuple((types.int64, types.float64, types.float64))
 
 
 @njit(cache=True)
@@ -141,10 +141,13 @@ def _grow(F, I, n):
 
 
 @njit(cache=True)
-def search_loop(root, step, E, D, bound, generated):
-    """The A* loop from ``root`` = (s, l, v_lon, v_lat, t) with ``step`` (``SearchStep``),
-    ``E`` (``SearchEnv``), the planner's check data ``D`` (``_node_checks``), the seeds'
-    incumbent cost ``bound`` (inf: none) and the checks they spent.
+def search_loop(root, step, E, D, seed_x, seed_a, seed_c, seed_g):
+    """The search from ``root`` = (s, l, v_lon, v_lat, t) with ``step`` (``SearchStep``),
+    ``E`` (``SearchEnv``) and the planner's check data ``D`` (``_node_checks``): the seeds
+    first (``astar._Search.seed_incumbent``), then the A* loop.
+
+    Seeds, cheapest first: states (m, n, 4) after each edge, actions (m, n, 2), edge costs
+    (m, n) and total costs (m,) (``astar._Search.seed_plans``).
 
     Returns (status ``RES_*``, path (k + 1, N_F) float columns from the root, expanded,
     generated)."""
@@ -163,13 +166,47 @@ def search_loop(root, step, E, D, bound, generated):
     I[0, I_KV] = np.int64(np.rint(root[2] / step.res_v))
     I[0, I_KVL] = np.int64(np.rint(root[3] / step.res_v))
     n = 1
+    # the seeds: the first that passes every check is the incumbent; shared prefixes are
+    # checked once (a (parent row, action) pair maps to its child row, or -1 if rejected)
+    bound = np.inf
+    generated = 0
+    incumbent = -1
+    seen = Dict.empty(key_type=_SEEN, value_type=types.int64)
+    for q in range(seed_g.shape[0]):
+        if (incumbent >= 0 and seed_g[q] >= F[incumbent, F_G]) or generated >= E.max_checks:
+            break
+        node = 0
+        for k in range(n_steps):
+            key = (node, seed_a[q, k, 0], seed_a[q, k, 1])
+            if key not in seen:
+                if generated >= E.max_checks:
+                    node = -1
+                    break
+                generated += 1
+                F, I = _grow(F, I, n)
+                F[n, F_S], F[n, F_L], F[n, F_V], F[n, F_VL] = seed_x[q, k, 0], seed_x[q, k, 1], seed_x[q, k, 2], seed_x[q, k, 3]
+                F[n, F_T] = F[node, F_T] + dt
+                F[n, F_G] = F[node, F_G] + seed_c[q, k]
+                F[n, F_ALON], F[n, F_ALAT] = seed_a[q, k, 0], seed_a[q, k, 1]
+                I[n, I_K], I[n, I_PARENT], I[n, I_CHECKED] = k + 1, node, 1
+                if check_node(D, F, I, node, n):
+                    seen[key] = n
+                    n += 1
+                else:
+                    seen[key] = -1
+            node = seen[key]
+            if node < 0:
+                break
+        if node >= 0:
+            incumbent = node
+    if incumbent >= 0:
+        bound = F[incumbent, F_G]
     remaining0 = n_steps * dt
     h0 = cap_root * remaining0 - _max_progress(root[2], cap_root, step.a_max, remaining0)
     heap = [(h0, np.int64(0), np.int64(0))]
     counter = 1
     closed = Dict.empty(key_type=_KEY, value_type=types.boolean)
     best = 0
-    incumbent = -1
     expanded = 0
     status = -1
     done = -1
@@ -249,8 +286,6 @@ def search_loop(root, step, E, D, bound, generated):
     if status < 0:
         if incumbent >= 0:
             status, done = RES_INCUMBENT, incumbent
-        elif bound < np.inf:
-            status, done = RES_SEED, -1
         elif I[best, I_K] > 0:
             status, done = RES_PARTIAL, best
         else:

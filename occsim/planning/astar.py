@@ -124,8 +124,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     and then accelerates (never carried out, since the next replan waits again) would win as
     often as one that moves now (``tail_cost``).
 
-    ``compiled`` (``compiled_search.CompiledSearch``): run the loop after the seeds as one
-    kernel call, with the same result; ``accept`` still checks the seeds.
+    ``compiled`` (``compiled_search.CompiledSearch``): run the checks of the seeds and the
+    loop as one kernel call, with the same result (``accept`` is then not called).
     """
     return _Search(root, spec, actions, v_cap, a_max, accept, penalty, root_payload, max_expansions,
                    max_checks, tail_room, v_cap_many, stop_line, compiled).run(seeds)
@@ -236,14 +236,19 @@ class _Search:
             out.append((g, i, X[i], [(float(x), float(y)) for x, y in acts[i].tolist()], costs))
         return out
 
+    def seed_order(self, seeds) -> list:
+        """``seed_plans`` of the seeds long enough, cheapest first (ties: in the given order)."""
+        n_steps = self.n_steps
+        return sorted(self.seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]),
+                      key=lambda p: (p[0], p[1]))
+
     def seed_incumbent(self, seeds) -> None:
         """Check the seeds cheapest first: the first that passes is the incumbent, and every
         seed that could not beat it costs no check. They share prefixes (the edge-out creeps,
         the previous plan), so each (node, action) is checked once."""
-        n_steps, times, accept = self.n_steps, self.times, self.accept
+        times, accept = self.times, self.accept
         seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
-        order = sorted(self.seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]),
-                       key=lambda p: (p[0], p[1]))
+        order = self.seed_order(seeds)
         for cost, _, states, acts, costs in order:
             if (self.incumbent is not None and cost >= self.incumbent.g) or self.generated >= self.max_checks:
                 break
@@ -268,9 +273,9 @@ class _Search:
         self.bound = self.incumbent.g if self.incumbent is not None else np.inf
 
     def run(self, seeds) -> SearchResult:
-        self.seed_incumbent(seeds)
         if self.compiled is not None:
-            return self.run_compiled()
+            return self.run_compiled(seeds)
+        self.seed_incumbent(seeds)
         n_steps, spec, dt = self.n_steps, self.spec, self.dt
         heap = [(self.h(0, self.root), 0, self.start)]
         self.counter = 1
@@ -352,11 +357,8 @@ class _Search:
             heapq.heappush(heap, (g + hh, self.counter, None, node, s1, l1, v1, vl1, a, g, ckey))
             self.counter += 1
 
-    def run_compiled(self) -> SearchResult:
-        got = self.compiled.run(self)
-        if got is None:
-            return self.result(self.incumbent, True)
-        rows, complete = got
+    def run_compiled(self, seeds) -> SearchResult:
+        rows, complete = self.compiled.run(self, self.seed_order(seeds))
         node = None
         for k, (state, action, g) in enumerate(rows):
             node = self.start if k == 0 else Node(k=k, state=state, action=action, g=g, parent=node)

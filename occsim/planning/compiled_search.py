@@ -3,8 +3,8 @@ planner hands ``astar.search`` so that the loop after the seeds runs as one kern
 the conversion of its result into search nodes.
 
 A planner opts in with ``compiled=CompiledSearch(ctx, obs, check)``, where ``check`` is its
-node check's kernel data (``_node_checks``) and must decide exactly as the Python ``accept``
-it also passes (the seeds are still checked in Python). The loop then needs the search's
+node check's kernel data (``_node_checks``), which must decide exactly as the Python ``accept``
+it replaces (the reference, run when ``compiled`` is not given). The loop then needs the search's
 speed limit, lane penalties and tail credit as arrays: those of ``PlanningContext.speed_limit``,
 ``clearance.lane_penalties``, ``leader_room(ctx, obs)`` and, with ``stop_line``,
 ``stop_line_room(ctx)``, the only ones the planners use.
@@ -57,19 +57,20 @@ class CompiledSearch:
             float(CLEARANCE_M), bool(self.stop_line), np.ascontiguousarray(line, dtype=np.float64),
             float(grid.s0), float(grid.ds), int(grid.n_s), float(ARRIVAL_COST))
 
-    def run(self, search) -> tuple[list, bool] | None:
-        """The loop of ``search`` (an ``astar._Search`` whose seeds were checked): the plan's
-        nodes as (state, action, g) from the root and whether it is complete; None when the
-        seeds' incumbent stands."""
-        root = search.root
-        E = self.env(search.n_steps, search.times[-1], search.max_expansions, search.max_checks)
+    def run(self, search, order: list) -> tuple[list, bool]:
+        """``search`` (an ``astar._Search``) with its seeds ``order`` (``seed_order``): the
+        plan's nodes as (state, action, g) from the root and whether it is complete."""
+        root, n = search.root, search.n_steps
+        m = len(order)
+        seed_x, seed_a = np.zeros((m, n, 4)), np.zeros((m, n, 2))
+        seed_c, seed_g = np.zeros((m, n)), np.zeros(m)
+        for i, (g, _, states, acts, costs) in enumerate(order):
+            seed_x[i], seed_a[i], seed_c[i], seed_g[i] = states, acts, costs, g
+        E = self.env(n, search.times[-1], search.max_expansions, search.max_checks)
         status, path, expanded, generated = AK.search_loop(
             (float(root.s), float(root.l), float(root.v_lon), float(root.v_lat), float(root.t)), search.step, E,
-            self.check, float(search.bound), int(search.generated))
+            self.check, seed_x, seed_a, seed_c, seed_g)
         search.expanded, search.generated = int(expanded), int(generated)
-        if status == AK.RES_SEED:
-            return None
         rows = [(root if q == 0 else EgoState(s=r[F_S], l=r[F_L], v_lon=r[F_V], v_lat=r[F_VL], t=r[F_T]),
                  (r[F_ALON], r[F_ALAT]), r[F_G]) for q, r in enumerate(path.tolist())]
         return rows, status in (AK.RES_INCUMBENT, AK.RES_POPPED)
-

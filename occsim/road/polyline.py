@@ -101,6 +101,35 @@ class Polyline:
         """Elevation z at arc length ``s`` [m] (clamped at the ends)."""
         return np.interp(np.asarray(s, dtype=float), self.s, self.z)
 
+    @cached_property
+    def _scalar_profile(self) -> tuple[list[float], list[float], list[float]]:
+        # per segment, the heading exactly as ``heading`` computes it (the same numpy call on
+        # the same 0-d values), so the scalar path returns the same floats
+        headings = [float(np.arctan2(t[..., 1], t[..., 0])) for t in self._tangent]
+        return [float(v) for v in self.s], [float(v) for v in self.z], headings
+
+    def heading_at(self, s: float) -> float:
+        """``heading`` of one scalar arc length, without numpy (called per search node)."""
+        ss, _, headings = self._scalar_profile
+        return headings[min(max(bisect.bisect_right(ss, s) - 1, 0), len(headings) - 1)]
+
+    def elevation_at(self, s: float) -> float:
+        """``elevation`` of one scalar arc length, without numpy (called per search node):
+        ``np.interp``'s own arithmetic (ends clamped, a vertex's own z at a vertex, else
+        ``slope * (s - s_j) + z_j``), so the same float."""
+        ss, zz, _ = self._scalar_profile
+        if s != s:
+            return s  # nan
+        if s <= ss[0]:
+            return zz[0]
+        if s >= ss[-1]:
+            return zz[-1]
+        j = bisect.bisect_right(ss, s) - 1
+        if ss[j] == s:
+            return zz[j]
+        slope = (zz[j + 1] - zz[j]) / (ss[j + 1] - ss[j])
+        return slope * (s - ss[j]) + zz[j]
+
     def to_3d_length(self, s) -> np.ndarray:
         """3-D arc length (SUMO lane position) at horizontal arc length ``s``."""
         return np.interp(np.asarray(s, dtype=float), self.s, self.s3d)

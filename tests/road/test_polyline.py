@@ -82,3 +82,30 @@ def test_scalar_point_is_position_bit_for_bit():
         s, l = float(rng.uniform(-5, p.length + 5)), float(rng.uniform(-4, 4))
         x, y = p.position(s, l)
         assert p.point(s, l) == (float(x), float(y))
+
+
+def test_scalar_heading_and_elevation_are_the_numpy_floats_bit_for_bit():
+    """``heading_at`` / ``elevation_at`` (the predicted FOV's per-node sensor pose) give
+    exactly ``heading`` / ``elevation``: random arc lengths, every vertex, exactly on and
+    beyond both ends, on a random 3-D polyline and on every built-in route."""
+    from occsim.scenarios.catalogue import builtin_names
+    from occsim.scenarios.loader import load_scenario
+    from occsim.scenarios.network_check import cached_network
+
+    rng = np.random.default_rng(1)
+    xy = np.cumsum(rng.normal(size=(60, 2)), axis=0)
+    lines = [Polyline.from_points(np.column_stack([xy, rng.uniform(-3, 12, 60)]))]
+    for key in sorted({(str(sc.net_file), tuple(sc.ego.route)) for sc in
+                       (load_scenario(n, ()) for n in builtin_names())}):
+        lines.append(build_route(cached_network(key[0]), key[1]).path)
+    hilly = checked = 0
+    for p in lines:
+        s = np.concatenate([rng.uniform(-5, p.length + 5, 3000), p.s, [0.0, p.length, -1e-12, p.length + 1e-9],
+                            np.nextafter(p.s, np.inf), np.nextafter(p.s, -np.inf)])
+        for v in s.tolist():
+            assert p.heading_at(v) == float(p.heading(v))
+            assert p.elevation_at(v) == float(p.elevation(v))
+            checked += 1
+        hilly += bool(np.ptp(p.z) > 1.0)
+    assert p.elevation_at(float("nan")) != p.elevation_at(float("nan"))  # nan, as np.interp
+    assert len(lines) >= 8 and hilly >= 2 and checked > 24000

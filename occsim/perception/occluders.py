@@ -8,6 +8,7 @@ vehicle boxes are appended with :meth:`Occluders.with_vehicles`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Sequence
 
 import numpy as np
@@ -173,7 +174,12 @@ class Occluders:
         )
 
     def kernel_arrays(self) -> OccluderArrays:
-        """The same arrays (shared, not copied) as the kernels' one occluder argument."""
+        """The same arrays (shared, not copied) as the kernels' one occluder argument (made
+        once: a planner asks for the occluders of a node time at every node of that time)."""
+        return self._kernel_arrays
+
+    @cached_property
+    def _kernel_arrays(self) -> OccluderArrays:
         return OccluderArrays(self.xy, self.offsets, self.is_vehicle, self.is_convex, self.bbox)
 
     def polygon(self, k: int) -> np.ndarray:

@@ -9,6 +9,7 @@ occluder sees nothing), and the 3-D sight line clears the terrain (see ``terrain
 Stages: ``layout`` (the argument groups and record columns), ``predicates`` (exact
 orientation), ``culling`` (angular bins and distances), ``prepare`` (per-pose polygon data),
 ``pose`` (the per-point tests of one pose), ``batch`` (many poses, visible runs per lane),
+``cleared`` (one pose, runs of visible-or-occupied samples per lane: the predicted FOV),
 ``boxes`` (vehicle boxes appended to the occluders).
 
 Candidates come from ``culling``; blocks of consecutive samples wholly out of range are

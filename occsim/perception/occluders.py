@@ -13,6 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
+from occsim.perception.kernels.boxes import append_boxes
 from occsim.perception.kernels.layout import OccluderArrays
 
 _MIN_SIZE = 1e-3  # [m]; smaller boxes could round to non-convex quadrilaterals
@@ -122,8 +123,6 @@ class Occluders:
         ``observed=False`` adds boxes that block the view but do not mark the samples under
         them occupied (vehicles present in the simulation but not detected by the ego).
         """
-        from occsim.perception.kernels.boxes import append_boxes
-
         args = [np.ascontiguousarray(a, dtype=float).reshape(-1) for a in (x, y, yaw, length, width)]
         n = max(len(a) for a in args)
         if n == 0:

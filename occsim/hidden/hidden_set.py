@@ -19,6 +19,7 @@ nothing mutable with the old one, so ``copy()`` is free and planner nodes can br
 
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -367,7 +368,7 @@ class HiddenSet:
 
 
 def _check_step(dt: float) -> None:
-    if dt < 0 or not np.isfinite(dt):
+    if dt < 0 or not math.isfinite(dt):
         raise ValueError(f"propagation step must be finite and >= 0, got {dt}")
 
 

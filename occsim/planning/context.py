@@ -17,6 +17,7 @@ from occsim.game.observed import Observed
 from occsim.odd import ODD
 from occsim.perception.occluders import Occluders
 from occsim.perception.terrain import Terrain
+from occsim.perception.cleared import LaneClearing
 from occsim.perception.visibility import LaneSamples, Sensor, lane_visibility
 from occsim.planning.lattice import LatticeSpec, edge_actions
 from occsim.road.lanes import RoadNetwork
@@ -112,7 +113,21 @@ class PlanningContext:
 
     def predicted_occluders(self, tau: float, obstacles: Observed) -> Occluders:
         """The static occluders plus the observed vehicles at their positions predicted
-        ``tau`` [s] from now."""
+        ``tau`` [s] from now (``obstacles.predict(tau)``: without a lane graph that is straight
+        along each heading, so its positions are taken from ``straight_ahead`` directly, the
+        same floats without building the predicted ``Observed``)."""
+        if not len(obstacles):
+            return self.statics
+        k = obstacles.occludes
+        if not k.any():
+            return self.statics
+        x, y = obstacles.straight_ahead(tau)
+        if k.all():
+            return self.statics.with_vehicles(x, y, obstacles.yaw, obstacles.length, obstacles.width)
+        return self.statics.with_vehicles(x[k], y[k], obstacles.yaw[k], obstacles.length[k], obstacles.width[k])
+
+    def predicted_occluders_reference(self, tau: float, obstacles: Observed) -> Occluders:
+        """``predicted_occluders`` through ``Observed.predict`` (the reference path)."""
         if not len(obstacles):
             return self.statics
         p = obstacles.predict(tau)
@@ -121,11 +136,39 @@ class PlanningContext:
             return self.statics
         return self.statics.with_vehicles(p.x[k], p.y[k], p.yaw[k], p.length[k], p.width[k])
 
+    @cached_property
+    def clearing(self) -> LaneClearing:
+        """The prediction samples, terrain and sensor packed for ``predicted_cleared``."""
+        return LaneClearing.build(self.samples, self.terrain, self.sensor_height, self.sensor_range, self.odd.h_min)
+
+    def sensor_pose(self, s: float, l: float) -> tuple[float, float, float]:
+        """Sensor (x, y) [m] and road elevation z under it [m] at Frenet pose (s, l) of the
+        route, the sensor ``sensor_offset`` ahead along the path's heading (a node's small
+        heading deviation is not known here); plain floats (called per search node)."""
+        path = self.route.path
+        x, y = path.point(s, l)
+        if self.sensor_offset:
+            h = path.heading_at(s)
+            x, y = x + self.sensor_offset * math.cos(h), y + self.sensor_offset * math.sin(h)
+        return x, y, path.elevation_at(s)
+
     def predicted_cleared(self, s: float, l: float, tau: float, obstacles: Observed,
                           occluders: Occluders | None = None) -> VisibleIntervals:
         """What the ego would see (and know to be free) from Frenet pose (s, l) ``tau`` [s]
         from now, with the observed vehicles at their predicted positions (``occluders``: those
-        of ``predicted_occluders(tau, obstacles)`` when the caller has them already)."""
+        of ``predicted_occluders(tau, obstacles)`` when the caller has them already). One
+        kernel call from the pose to the intervals (``LaneClearing.runs``); the same intervals
+        as ``predicted_cleared_reference``."""
+        x, y, z = self.sensor_pose(s, l)
+        occ = occluders if occluders is not None else self.predicted_occluders(tau, obstacles)
+        off, lo, hi = self.clearing.runs(x, y, z, occ)
+        return VisibleIntervals(off=off, lo=lo, hi=hi)
+
+    def predicted_cleared_reference(self, s: float, l: float, tau: float, obstacles: Observed,
+                                    occluders: Occluders | None = None) -> VisibleIntervals:
+        """``predicted_cleared`` the long way (the reference path): the Sensor from numpy's
+        path heading and elevation, ``lane_visibility``'s masks and ``VisibleIntervals.from_mask``
+        of their union."""
         x, y = self.route.path.point(s, l)
         if self.sensor_offset:
             # along the path's heading: a node's small heading deviation is not known here
@@ -133,6 +176,6 @@ class PlanningContext:
             x, y = x + self.sensor_offset * math.cos(h), y + self.sensor_offset * math.sin(h)
         z = float(self.route.path.elevation(s))
         sensor = Sensor(x=x, y=y, z=z, height=self.sensor_height, range=self.sensor_range)
-        occ = occluders if occluders is not None else self.predicted_occluders(tau, obstacles)
+        occ = occluders if occluders is not None else self.predicted_occluders_reference(tau, obstacles)
         vis = lane_visibility(sensor, occ, self.samples, self.terrain, self.odd.h_min)
         return VisibleIntervals.from_mask(self.sample_lane, self.samples.s, vis.visible | vis.occupied, len(self.graph))

@@ -41,8 +41,8 @@ class LaneClearing:
     height: float
     range: float
     h_min: float
-    nbins: int = DEFAULT_BINS
-    kernel: object = field(default=None, repr=False)
+    nbins: int
+    kernel: object = field(repr=False)
 
     @staticmethod
     def build(samples: LaneSamples, terrain: Terrain | None, height: float, range: float, h_min: float,

@@ -8,10 +8,12 @@ vehicle boxes are appended with :meth:`Occluders.with_vehicles`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Sequence
 
 import numpy as np
 
+from occsim.perception.kernels.boxes import append_boxes
 from occsim.perception.kernels.layout import OccluderArrays
 
 _MIN_SIZE = 1e-3  # [m]; smaller boxes could round to non-convex quadrilaterals
@@ -121,8 +123,6 @@ class Occluders:
         ``observed=False`` adds boxes that block the view but do not mark the samples under
         them occupied (vehicles present in the simulation but not detected by the ego).
         """
-        from occsim.perception.kernels.boxes import append_boxes
-
         args = [np.ascontiguousarray(a, dtype=float).reshape(-1) for a in (x, y, yaw, length, width)]
         n = max(len(a) for a in args)
         if n == 0:
@@ -173,7 +173,12 @@ class Occluders:
         )
 
     def kernel_arrays(self) -> OccluderArrays:
-        """The same arrays (shared, not copied) as the kernels' one occluder argument."""
+        """The same arrays (shared, not copied) as the kernels' one occluder argument (made
+        once: a planner asks for the occluders of a node time at every node of that time)."""
+        return self._kernel_arrays
+
+    @cached_property
+    def _kernel_arrays(self) -> OccluderArrays:
         return OccluderArrays(self.xy, self.offsets, self.is_vehicle, self.is_convex, self.bbox)
 
     def polygon(self, k: int) -> np.ndarray:

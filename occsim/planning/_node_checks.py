@@ -25,11 +25,12 @@ from numba.extending import overload
 import math
 
 from occsim.game.kernels.binding import bound_row_kernel
-from occsim.game.kernels.context import KernelShadows
+from occsim.game.kernels.context import KernelObserved, KernelShadows
 from occsim.game.kernels.plan_safe import plan_safe_kernel
 from occsim.hidden.kernels.intervals import intervals_from_mask
 from occsim.hidden.kernels.layout import BOUND, BOUND_YES, HI, LANE, LO, OPEN, VHI
 from occsim.hidden.kernels.step import observe_step_kernel, step_kernel
+from occsim.perception.kernels.layout import OccluderArrays
 from occsim.perception.kernels.pose import one_pose
 from occsim.planning._clearance_kernels import edge_clear
 from occsim.planning._node_store import F_ALAT, F_ALON, F_L, F_S, F_T, F_V, F_VL, I_K
@@ -57,17 +58,12 @@ class EdgeCheck(structref.StructRefProxy):
 structref.define_proxy(EdgeCheck, EdgeCheckType, list(EDGE_CHECK_FIELDS))
 
 
-HYBRID_CHECK_FIELDS = (
-    "edge",          # the EdgeCheck of the search
+HYBRID_FIXED_FIELDS = (
     "C", "W",        # the game's kernel context and workspace (PlanSafe, follower flags)
     "model", "cap",  # the hidden set's model (ModelArrays) and lane top speeds [m/s]
     "a_max", "d_max", "delay", "ego_brake",   # follower duty: ODD [m/s^2], reaction [s], ego [m/s^2]
     "n_between", "tick",   # an edge's intermediate poses: how many, spacing [s]
-    "dt", "t0",      # planning step [s]; the observation's time [s]
-    # per planning depth j (index j = 0 .. horizon): observed bodies' lane intervals at j dt
-    # (off, lo, hi), the adversaries' reach (KernelShadows), the observed vehicles as a node
-    # check at depth j takes them (KernelObserved), the predicted occluders (OccluderArrays)
-    "bodies", "adv", "ko", "occ",
+    "dt",            # planning step [s]
     # the predicted field of view: lane samples (SampleArrays), terrain (TerrainArrays),
     # sensor height and range [m], h_min [m], angular bins, the samples' lane and arc length,
     # the number of lanes
@@ -76,9 +72,38 @@ HYBRID_CHECK_FIELDS = (
     # elevations (N,); the sensor's offset forward of the footprint centre [m]
     "pss", "prow", "pz", "sensor_offset",
     # per node row: its hidden set (state array) and that set's time [s]; the set its children
-    # start from and whether it is computed yet
+    # start from and whether it is computed yet (typed lists, cleared by every search)
     "priors", "set_t", "children", "has_children",
 )
+HYBRID_CHECK_FIELDS = (
+    "fixed",         # what stays the same over an episode (HybridFixed)
+    "edge",          # the EdgeCheck of the search
+    "t0",            # the observation's time [s]
+    # per planning depth j (rows j = 0 .. horizon; row 0 is never read): the observed
+    # bodies' lane intervals at j dt (intervals packed per lane, rows ``bodies_base[j]`` on of
+    # ``bodies_lo``/``_hi``), the adversaries' reach (shadows ``adv_base[j]`` on), the
+    # observed vehicles as a node check at depth j takes them (``KernelObserved`` columns),
+    # the occluders predicted for its time (``OccluderArrays`` columns)
+    "bodies_off", "bodies_base", "bodies_lo", "bodies_hi",
+    "adv_base", "adv_lane", "adv_lo", "adv_hi", "adv_vhi", "adv_open", "adv_bound",
+    "ko_lane", "ko_s", "ko_v", "ko_len", "ko_wid", "ko_x", "ko_y", "ko_yaw", "ko_dt",
+    "occ_xy", "occ_off", "occ_veh", "occ_convex", "occ_box",
+)
+
+
+@structref.register
+class HybridFixedType(types.StructRef):
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(typ)) for name, typ in fields)
+
+
+class HybridFixed(structref.StructRefProxy):
+    """The part of the hybrid planner's check data that an episode keeps (fields:
+    ``HYBRID_FIXED_FIELDS``): built once per planner, since a StructRef of many fields costs
+    milliseconds to make."""
+
+
+structref.define_proxy(HybridFixed, HybridFixedType, list(HYBRID_FIXED_FIELDS))
 
 
 @structref.register
@@ -114,17 +139,17 @@ def _edge_ok(D, F, parent, child):
 def _sensor(D, s, l):
     """The sensor's (x, y, z) at route pose (s, l) (``PlanningContext.predicted_cleared``:
     ``Polyline.point``, ``heading`` and ``elevation``, term for term)."""
-    pss, prow = D.pss, D.prow
+    pss, prow = D.fixed.pss, D.fixed.prow
     k = np.searchsorted(pss, s, side="right") - 1
     k = min(max(k, 0), prow.shape[0] - 1)
     x0, y0, tx, ty = prow[k, 0], prow[k, 1], prow[k, 2], prow[k, 3]
     d = s - pss[k]
     x = x0 + tx * d + -ty * l
     y = y0 + ty * d + tx * l
-    if D.sensor_offset:
+    if D.fixed.sensor_offset:
         h = math.atan2(ty, tx)
-        x, y = x + D.sensor_offset * math.cos(h), y + D.sensor_offset * math.sin(h)
-    return x, y, np.interp(s, pss, D.pz)
+        x, y = x + D.fixed.sensor_offset * math.cos(h), y + D.fixed.sensor_offset * math.sin(h)
+    return x, y, np.interp(s, pss, D.fixed.pz)
 
 
 @njit(cache=True)
@@ -132,19 +157,21 @@ def _predicted_cleared(D, s, l, k):
     """The lane intervals seen (or occupied) from route pose (s, l) with the occluders
     predicted for depth k (``PlanningContext.predicted_cleared``)."""
     x, y, z = _sensor(D, s, l)
-    n = D.smp.pts.shape[0]
+    n = D.fixed.smp.pts.shape[0]
     visible = np.zeros(n, dtype=np.bool_)
     occupied = np.zeros(n, dtype=np.bool_)
-    active = np.zeros(D.smp.blocks.shape[0], dtype=np.bool_)
-    one_pose(x, y, z + D.height, D.range, D.h_min, D.smp, D.occ[k], D.ter, D.nbins, visible, occupied, active)
-    return intervals_from_mask(D.sample_lane, D.sample_s, visible | occupied, D.n_lanes)
+    active = np.zeros(D.fixed.smp.blocks.shape[0], dtype=np.bool_)
+    occ = OccluderArrays(D.occ_xy[k], D.occ_off[k], D.occ_veh[k], D.occ_convex[k], D.occ_box[k])
+    one_pose(x, y, z + D.fixed.height, D.fixed.range, D.fixed.h_min, D.fixed.smp, occ, D.fixed.ter, D.fixed.nbins, visible, occupied, active)
+    return intervals_from_mask(D.fixed.sample_lane, D.fixed.sample_s, visible | occupied, D.fixed.n_lanes)
 
 
 @njit(cache=True)
-def _shadows(S, adv):
-    """The set's shadows followed by the adversaries' (``merge_shadows`` then
+def _shadows(D, S, j):
+    """The set's shadows followed by the adversaries' at depth j (``merge_shadows`` then
     ``PlanSafeQueries.prepare``)."""
-    n, m = S.shape[1], adv.lane.shape[0]
+    a0, a1 = D.adv_base[j], D.adv_base[j + 1]
+    n, m = S.shape[1], a1 - a0
     lane = np.empty(n + m, dtype=np.int64)
     lo = np.empty(n + m)
     hi = np.empty(n + m)
@@ -157,49 +184,67 @@ def _shadows(S, adv):
         open_rear[i] = S[OPEN, i] > 0.5
         bound[i] = S[BOUND, i] == BOUND_YES
     for i in range(m):
-        lane[n + i], lo[n + i], hi[n + i], v_hi[n + i] = adv.lane[i], adv.lo[i], adv.hi[i], adv.v_hi[i]
-        open_rear[n + i], bound[n + i] = adv.open_rear[i], adv.bound[i]
+        lane[n + i], lo[n + i], hi[n + i], v_hi[n + i] = D.adv_lane[a0 + i], D.adv_lo[a0 + i], D.adv_hi[a0 + i], D.adv_vhi[a0 + i]
+        open_rear[n + i], bound[n + i] = D.adv_open[a0 + i], D.adv_bound[a0 + i]
     return KernelShadows(lane, lo, hi, v_hi, open_rear, bound)
+
+
+@njit(cache=True)
+def reset_payloads(D, root, t):
+    """Start a search: the root's hidden set (state array) at time ``t`` [s] is the only
+    node payload (the lists are the planner's, reused from search to search)."""
+    D.fixed.priors.clear()
+    D.fixed.set_t.clear()
+    D.fixed.children.clear()
+    D.fixed.has_children.clear()
+    D.fixed.priors.append(root)
+    D.fixed.set_t.append(t)
+    D.fixed.children.append(root)
+    D.fixed.has_children.append(False)
 
 
 @njit(cache=True)
 def _hybrid_ok(D, F, I, parent, child):
     if not _edge_ok(D.edge, F, parent, child):
         return False
-    while len(D.priors) <= child:
-        D.priors.append(D.priors[0])
-        D.set_t.append(0.0)
-        D.children.append(D.priors[0])
-        D.has_children.append(False)
+    while len(D.fixed.priors) <= child:
+        D.fixed.priors.append(D.fixed.priors[0])
+        D.fixed.set_t.append(0.0)
+        D.fixed.children.append(D.fixed.priors[0])
+        D.fixed.has_children.append(False)
     kp = I[parent, I_K]
-    dt = D.dt
-    if not D.has_children[parent]:
+    dt = D.fixed.dt
+    if not D.fixed.has_children[parent]:
         # the FOV up to the parent's waypoint only (Theorem 1); the children's prior also knows
         # the observed vehicles' predicted bodies free
-        S = D.priors[parent]
-        b_off, b_lo, b_hi = D.bodies[kp + 1]
+        S = D.fixed.priors[parent]
+        b0, b1 = D.bodies_base[kp + 1], D.bodies_base[kp + 2]
+        b_off, b_lo, b_hi = D.bodies_off[kp + 1], D.bodies_lo[b0:b1], D.bodies_hi[b0:b1]
         if kp == 0:
-            Sc = step_kernel(S, D.set_t[parent] + dt, dt, True, b_off, b_lo, b_hi, D.model)
+            Sc = step_kernel(S, D.fixed.set_t[parent] + dt, dt, True, b_off, b_lo, b_hi, D.fixed.model)
         else:
             a_off, a_lo, a_hi = _predicted_cleared(D, F[parent, F_S], F[parent, F_L], kp)
-            Sc = observe_step_kernel(S, D.set_t[parent], dt, a_off, a_lo, a_hi, b_off, b_lo, b_hi, D.model)
-        D.children[parent] = np.ascontiguousarray(Sc)
-        D.has_children[parent] = True
-    Sc = D.children[parent]
+            Sc = observe_step_kernel(S, D.fixed.set_t[parent], dt, a_off, a_lo, a_hi, b_off, b_lo, b_hi, D.fixed.model)
+        D.fixed.children[parent] = np.ascontiguousarray(Sc)
+        D.fixed.has_children[parent] = True
+    Sc = D.fixed.children[parent]
     prior = Sc
     if Sc.shape[1] > 0:
-        row = bound_row_kernel(D.C, Sc, D.cap, (F[child, F_S], F[child, F_L], F[child, F_V], F[child, F_VL]),
+        row = bound_row_kernel(D.fixed.C, Sc, D.fixed.cap, (F[child, F_S], F[child, F_L], F[child, F_V], F[child, F_VL]),
                                (F[parent, F_S], F[parent, F_L], F[parent, F_V], F[parent, F_VL], F[child, F_ALON],
-                                F[child, F_ALAT]), D.n_between, D.tick, D.a_max, D.d_max, D.delay, D.ego_brake)
+                                F[child, F_ALAT]), D.fixed.n_between, D.fixed.tick, D.fixed.a_max, D.fixed.d_max, D.fixed.delay, D.fixed.ego_brake)
         if not np.array_equal(row, Sc[BOUND]):
             prior = Sc.copy()
             prior[BOUND] = row
-    ok = plan_safe_kernel(D.C, D.ko[kp + 1], _shadows(prior, D.adv[kp + 1]),
-                          (F[child, F_S], F[child, F_L], F[child, F_V], F[child, F_VL]), D.W, False)
+    j = kp + 1
+    ko = KernelObserved(D.ko_lane[j], D.ko_s[j], D.ko_v[j], D.ko_len[j], D.ko_wid[j], D.ko_x[j], D.ko_y[j],
+                        D.ko_yaw[j], D.ko_dt[j])
+    ok = plan_safe_kernel(D.fixed.C, ko, _shadows(D, prior, j),
+                          (F[child, F_S], F[child, F_L], F[child, F_V], F[child, F_VL]), D.fixed.W, False)
     if not ok:
         return False
-    D.priors[child] = prior
-    D.set_t[child] = D.set_t[parent] + dt
+    D.fixed.priors[child] = prior
+    D.fixed.set_t[child] = D.fixed.set_t[parent] + dt
     return True
 
 

@@ -19,7 +19,7 @@ from occsim.planning.base import Observation, PlannerKind
 from occsim.planning.clearance import EdgeChecker, lane_penalties, leader_room, stop_line_room
 from occsim.planning.compiled_search import CompiledSearch
 from occsim.planning.context import PlanningContext
-from occsim.planning.hybrid_compiled import hybrid_check
+from occsim.planning.hybrid_compiled import hybrid_check, hybrid_fixed
 from occsim.planning.mode_machine import ModeMachinePlanner
 from occsim.planning.plan import Plan
 from occsim.planning.threats import AdversaryReach, merge_shadows, observed_bodies
@@ -49,6 +49,7 @@ class HybridPlanner(ModeMachinePlanner):
                  compiled: bool = True):
         super().__init__(ctx)
         self.compiled = compiled   # False: the Python search loop (the compiled one's reference)
+        self._kernel_data = None   # the compiled checks' HybridFixed, made at the first search
         self.max_expansions = max_expansions
         self.max_checks = max_checks
 
@@ -58,6 +59,11 @@ class HybridPlanner(ModeMachinePlanner):
         hidden = bind_followers(hidden, nxt, self.ctx.game)
         return plan_safe(nxt, merge_shadows(hidden.as_arrays(), AdversaryReach(obs).at(tau)), obs.obstacles,
                          self.ctx.game)
+
+    def _fixed(self, obs: Observation):
+        if self._kernel_data is None:
+            self._kernel_data = hybrid_fixed(self.ctx, obs.hidden.model)
+        return self._kernel_data
 
     def play_open_loop(self, obs: Observation) -> Plan | None:
         ctx = self.ctx
@@ -124,7 +130,7 @@ class HybridPlanner(ModeMachinePlanner):
                      seeds=planning_seeds(ctx, obs, self._previous_actions(obs), slow_then_go=True),
                      tail_room=leader_room(ctx, obs), v_cap_many=ctx.speed_limits,
                      stop_line=stop_line_room(ctx),
-                     compiled=CompiledSearch(ctx, obs, hybrid_check(ctx, obs, edges, reach, n_sub - 1, tick))
+                     compiled=CompiledSearch(ctx, obs, hybrid_check(ctx, obs, edges, reach, self._fixed(obs)))
                      if self.compiled else None)
         self.last_info = res.info()
         return Plan.from_search(res, dt)

@@ -1,6 +1,7 @@
-"""The compiled A* loop (``planning/_astar_kernel.py``) against the Python loop it replaces
-(``astar._Search.run``): the same plan, bit for bit, and the same expansion and check counts,
-on random searches over real networks and on whole episodes in SUMO."""
+"""The compiled search (``planning/_astar_kernel.py``, the node checks of
+``planning/_node_checks.py``) against the Python search it replaces (``astar._Search.run`` with
+the planner's ``accept``): the same plan, bit for bit, and the same expansion and check
+counts, on random searches over real networks and on whole episodes in SUMO."""
 
 from functools import partial
 
@@ -87,21 +88,80 @@ def test_compiled_loop_returns_the_python_plan_exactly(name):
     assert kinds["complete"] > 10 and kinds["partial"] > 5 and kinds["none"] > 0, kinds
 
 
-@pytest.mark.parametrize("scenario", ["junction_pass", "overtake_abort", "highway_merge_traffic"])
-def test_compiled_naive_episode_is_the_python_one(scenario, monkeypatch):
-    """Whole episodes in SUMO: every trace column but the wall time is equal, and the naive
-    planner expanded nodes (so its search ran)."""
+@pytest.mark.parametrize("planner,scenario", [("naive", "junction_pass"), ("naive", "overtake_abort"),
+                                              ("naive", "highway_merge_traffic"), ("hybrid", "summit_obstacle"),
+                                              ("hybrid", "junction_yield"), ("hybrid", "overtake_complete"),
+                                              ("hybrid", "urban_cross_traffic")])
+def test_compiled_episode_is_the_python_one(planner, scenario, monkeypatch):
+    """Whole episodes in SUMO, with the planner's checks compiled into the loop or in Python
+    (for the hybrid: its hidden set per node, predicted field of view, follower flags and
+    PlanSafe): every trace column but the wall time is equal, and the search ran."""
     from occsim.episode.loop import run_episode
+    from occsim.planning.hybrid import HybridPlanner
     from occsim.planning.registry import parse_kind
     from occsim.scenarios.loader import load_scenario
 
+    cls = {"naive": NaivePlanner, "hybrid": HybridPlanner}[planner]
     sc = load_scenario(scenario, ("duration_s=12.0",))
     traces = {}
-    init = NaivePlanner.__init__
+    init = cls.__init__
     for compiled in (False, True):
-        monkeypatch.setattr(NaivePlanner, "__init__",
-                            lambda self, ctx, *a, _c=compiled, **k: init(self, ctx, *a, compiled=_c, **k))
-        traces[compiled] = run_episode(sc, parse_kind("naive"), seed=0).trace
+        monkeypatch.setattr(cls, "__init__", lambda self, ctx, *a, _c=compiled, **k: init(self, ctx, *a, compiled=_c, **k))
+        traces[compiled] = run_episode(sc, parse_kind(planner), seed=0).trace
     cols = [c for c in traces[False].columns if c != "plan_ms"]
     assert traces[True][cols].equals(traces[False][cols])
     assert traces[True]["nodes_expanded"].sum() > 100
+
+
+def _observations(scenario, every=4):
+    """Observations the hybrid planned from in a real episode (every ``every``-th replan)."""
+    from occsim.episode.loop import run_episode
+    from occsim.planning.hybrid import HybridPlanner
+    from occsim.planning.registry import parse_kind
+    from occsim.scenarios.loader import load_scenario
+
+    seen, ctxs = [], []
+    original = HybridPlanner.play_open_loop
+
+    def record(self, obs):
+        seen.append(obs)
+        ctxs.append(self.ctx)
+        return original(self, obs)
+
+    HybridPlanner.play_open_loop = record
+    try:
+        run_episode(load_scenario(scenario, ("duration_s=16.0",)), parse_kind("hybrid"), seed=0)
+    finally:
+        HybridPlanner.play_open_loop = original
+    return ctxs[0], seen[::every]
+
+
+@pytest.mark.parametrize("scenario", ["summit_obstacle", "overtake_complete"])
+def test_compiled_hybrid_search_agrees_from_perturbed_states(scenario):
+    """From the episode's own observations with the ego moved (other speeds, lateral
+    offsets across the lane, a few metres along), where the hidden set's follower flags were
+    set for another pose: compiled and Python searches return the same plan and counts."""
+    from dataclasses import replace
+
+    from occsim.planning.hybrid import HybridPlanner
+
+    ctx, observations = _observations(scenario)
+    rng = np.random.default_rng(3)
+    bound = differ_from_true = 0
+    for obs in observations:
+        bound += int(obs.hidden.as_arrays().bound.any())
+        for _ in range(3):
+            e = obs.ego
+            ego = replace(e, s=e.s + float(rng.uniform(-3, 3)), l=float(rng.choice([e.l, 0.0, 0.6, -0.6, 2.0, 3.5])),
+                          v_lon=float(rng.uniform(0, 20)), v_lat=float(rng.choice([0.0, 0.5, -0.5])))
+            view = replace(obs, ego=ego)
+            got = {}
+            for compiled in (False, True):
+                planner = HybridPlanner(ctx, max_checks=int(rng.choice([20, 100])) if compiled is False else got["budget"],
+                                        compiled=compiled)
+                got["budget"] = planner.max_checks
+                plan = planner.play_open_loop(view)
+                got[compiled] = (_plan_rows(plan), planner.last_info["nodes_expanded"], planner.last_info["nodes_checked"])
+            assert got[True] == got[False]
+            differ_from_true += got[True][0] is not None
+    assert bound > 0 and differ_from_true > 5

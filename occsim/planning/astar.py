@@ -20,6 +20,7 @@ import numpy as np
 
 from occsim.game.ego import EgoState
 from occsim.planning import _search_kernels as SK
+from occsim.planning import _seed_kernels as SEEDS
 from occsim.planning.lattice import LatticeSpec, edge_ends, node_key
 
 
@@ -84,7 +85,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
            penalty: Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray],
            root_payload: object = None,
            max_expansions: int = 4000, max_checks: int = 100000,
-           seeds: list[list[tuple[float, float]]] | None = None,
+           seeds: np.ndarray | list[list[tuple[float, float]]] | None = None,
            tail_room: Callable[[EgoState], float] | None = None,
            v_cap_many: Callable[[np.ndarray], np.ndarray] | None = None,
            stop_line: Callable[[EgoState], float] | None = None) -> SearchResult:
@@ -94,7 +95,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     and safety checks) and returns its payload. ``penalty(s, l, a_lon, a_lat)`` gives the
     planner's extra cost of the edges ending at (s, l) with those accelerations, for arrays.
     ``seeds`` are whole action sequences tried first (e.g. constant decelerations, the
-    previous plan): the cheapest that passes every check becomes the incumbent, which bounds
+    previous plan; an (m, n, 2) array or lists of (a_lon, a_lat), see ``seed_actions``): the cheapest that passes every check becomes the incumbent, which bounds
     the search (nodes that cannot beat it are not expanded) and is returned if the budget runs
     out first. Seeds count against the check budget like any node: they stop when it is
     spent (a replan's time stays bounded). Without a complete plan the
@@ -152,6 +153,18 @@ def time_to_stop_at(d: float, v0: float, v_cap: float, a: float, b: float) -> fl
     return (v_cap - v0) / a + (d - d_acc - d_brk) / v_cap + v_cap / b
 
 
+def seed_actions(seeds, n_steps: int) -> np.ndarray:
+    """Whole-horizon seeds as one (m, n_steps, 2) float64 array: an (m, >= n_steps, 2) array
+    cut to the horizon, or action sequences (lists of (a_lon, a_lat)) of which those shorter
+    than the horizon are dropped and the rest cut to it."""
+    if isinstance(seeds, np.ndarray):
+        if seeds.ndim != 3 or seeds.shape[1] < n_steps:
+            return np.empty((0, n_steps, 2))
+        return np.ascontiguousarray(seeds[:, :n_steps], dtype=np.float64)
+    seqs = [q[:n_steps] for q in seeds or () if len(q) >= n_steps]
+    return np.array(seqs, dtype=np.float64).reshape(len(seqs), n_steps, 2)
+
+
 class _Search:
     """One run of :func:`search`: its fixed inputs, its counters (``expanded``, ``generated``)
     and its incumbent (the best complete plan so far, whose cost ``bound`` prunes the rest)."""
@@ -199,62 +212,55 @@ class _Search:
                                                              -min(self.spec.a_lon)), self.tail)
         return self.cap_root * self.tail - reach + arrival
 
-    def seed_plans(self, seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
-        """(cost, index, states (n, 4), actions, edge costs) of every seed whose kinematics
-        stay inside the lattice's limits, computed for all seeds at once: what each plan would
-        cost if it passed every check (no checks run here), with ``lattice.edge_ends``."""
-        if not seqs:
-            return []
-        n_steps, dt, root, v_cap, v_cap_many = self.n_steps, self.dt, self.root, self.v_cap, self.v_cap_many
-        acts = np.array(seqs, dtype=np.float64).reshape(len(seqs), n_steps, 2)
-        m = len(seqs)
-        X = np.empty((m, n_steps, 4))
-        cost = np.empty((m, n_steps))
-        s, l, v, vl = (np.full(m, x) for x in (root.s, root.l, root.v_lon, root.v_lat))
-        ok = np.ones(m, dtype=bool)
-        for k in range(n_steps):
-            cap = v_cap_many(s) if v_cap_many is not None else np.array([v_cap(x) for x in s.tolist()])
-            s1, l, v, vl = edge_ends(s, l, v, vl, acts[:, k, 0], acts[:, k, 1], dt)
-            ok &= (v <= cap + 1e-9) & (np.abs(vl) <= self.spec.v_lat_max + 1e-9)
-            cost[:, k] = np.maximum(cap * dt - (s1 - s), 0.0)
-            s = s1
-            X[:, k] = np.column_stack((s, l, v, vl))
+    def seed_plans(self, acts: np.ndarray) -> tuple[list[float], list[int], np.ndarray, np.ndarray]:
+        """What each seed of ``acts`` ((m, n, 2) whole-horizon actions) would cost if it passed
+        every check (no checks run here), for every seed whose kinematics stay inside the
+        lattice's limits: (their costs, their indices into ``acts``, the states (m, n, 4) and
+        the edge costs (m, n) of all seeds, the last edge's including the tail for those
+        kept). Reference: ``seeds_reference.seed_plans_reference``."""
+        m, n_steps, dt, root = len(acts), self.n_steps, self.dt, self.root
+        if m == 0:
+            return [], [], np.empty((0, n_steps, 4)), np.empty((0, n_steps))
+        X, s_from = SEEDS.seed_rollouts(root.s, root.l, root.v_lon, root.v_lat, acts, dt)
+        if self.v_cap_many is not None:
+            cap = self.v_cap_many(s_from.ravel()).reshape(m, n_steps)
+        else:
+            cap = np.array([self.v_cap(x) for x in s_from.ravel().tolist()]).reshape(m, n_steps)
+        ok = ((X[:, :, 2] <= cap + 1e-9) & (np.abs(X[:, :, 3]) <= self.spec.v_lat_max + 1e-9)).all(axis=1)
+        cost = np.maximum(cap * dt - (X[:, :, 0] - s_from), 0.0)
         cost += self.penalty(X[:, :, 0].ravel(), X[:, :, 1].ravel(), acts[:, :, 0].ravel(),
                              acts[:, :, 1].ravel()).reshape(m, n_steps)
-        out = []
-        for i in np.nonzero(ok)[0].tolist():
-            costs = cost[i].tolist()
-            fs, fl, fv, fvl = X[i, -1].tolist()
-            costs[-1] += self.tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=self.times[-1]))
-            g = 0.0
-            for c in costs:
-                g += c
-            out.append((g, i, X[i], [(float(x), float(y)) for x, y in acts[i].tolist()], costs))
-        return out
+        idx = np.flatnonzero(ok)
+        t_end = self.times[-1]
+        cost[idx, -1] += [self.tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=t_end))
+                          for fs, fl, fv, fvl in X[idx, -1].tolist()]
+        return SEEDS.row_totals(cost[idx]).tolist(), idx.tolist(), X, cost
 
     def seed_incumbent(self, seeds) -> None:
         """Check the seeds cheapest first: the first that passes is the incumbent, and every
         seed that could not beat it costs no check. They share prefixes (the edge-out creeps,
         the previous plan), so each (node, action) is checked once."""
         n_steps, times, accept = self.n_steps, self.times, self.accept
+        acts = seed_actions(seeds, n_steps)
         seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
-        order = sorted(self.seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]),
-                       key=lambda p: (p[0], p[1]))
-        for cost, _, states, acts, costs in order:
+        totals, idx, X, edge_costs = self.seed_plans(acts)
+        for cost, i in sorted(zip(totals, idx)):
             if (self.incumbent is not None and cost >= self.incumbent.g) or self.generated >= self.max_checks:
                 break
+            states, costs = X[i].tolist(), edge_costs[i].tolist()
             node = self.start
-            for k, (a, c) in enumerate(zip(acts, costs)):
-                key = (node, a[0], a[1])
+            for k, (a_lon, a_lat) in enumerate(acts[i].tolist()):
+                key = (node, a_lon, a_lat)
                 if key not in seen:
                     if self.generated >= self.max_checks:
                         node = None
                         break
                     self.generated += 1
-                    cs, cl, cv, cvl = states[k].tolist()
+                    cs, cl, cv, cvl = states[k]
                     child = EgoState(s=cs, l=cl, v_lon=cv, v_lat=cvl, t=times[k])
+                    a = (a_lon, a_lat)
                     ok, payload = accept(node, child, a)
-                    seen[key] = Node(k=node.k + 1, state=child, action=a, g=node.g + c, parent=node,
+                    seen[key] = Node(k=node.k + 1, state=child, action=a, g=node.g + costs[k], parent=node,
                                      payload=payload) if ok else None
                 node = seen[key]
                 if node is None:

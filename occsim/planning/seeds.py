@@ -3,100 +3,85 @@ first millisecond, so a tight node budget still returns a good, fully checked pl
 
 A* with an optimistic heuristic spends a small budget near the root; long manoeuvres that
 only pay off late (pulling out past an occluder, then overtaking) are found through seeds.
+
+Each family is an (m, n, 2) action array (seeds, steps, (a_lon, a_lat) [m/s^2]) built by one
+numba kernel (``_seed_kernels``); ``seeds_reference`` is the plain-Python twin they equal bit
+for bit. The speed cap along the route is ``SpeedCaps``, the piecewise-constant
+``PlanningContext.speed_limit`` as arrays.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Callable
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Sequence
 
 import numpy as np
 
 from occsim.game.ego import EgoState
+from occsim.planning import _seed_kernels as SK
+from occsim.planning.base import Observation
 from occsim.planning.clearance import creep_room, leader_room
 from occsim.planning.context import PlanningContext
-from occsim.planning.lattice import LatticeSpec, lat_step, lon_step
-from occsim.planning.base import Observation
+from occsim.planning.lattice import LatticeSpec
 
 Actions = list[tuple[float, float]]
 
 
-def constant_seeds(spec: LatticeSpec, previous: Actions | None = None) -> list[Actions]:
+@dataclass(frozen=True)
+class SpeedCaps:
+    """The speed cap along the route, constant from each start on (``PlanningContext.speed_limit``).
+
+    Attributes:
+        starts: (k,) arc length where each cap begins, increasing [m]; before the first the
+            first applies, after the last the last.
+        values: (k,) the caps [m/s].
+    """
+
+    starts: np.ndarray
+    values: np.ndarray
+
+    @staticmethod
+    def of(ctx: PlanningContext) -> "SpeedCaps":
+        return SpeedCaps(np.ascontiguousarray(ctx.limit_starts, dtype=np.float64),
+                         np.ascontiguousarray(ctx.limit_values, dtype=np.float64))
+
+    @staticmethod
+    def uniform(v_cap: float) -> "SpeedCaps":
+        """One cap [m/s] everywhere."""
+        return SpeedCaps(np.zeros(1), np.array([float(v_cap)]))
+
+
+@lru_cache(maxsize=16)
+def _lattice_arrays(spec: LatticeSpec) -> tuple[np.ndarray, np.ndarray]:
+    return np.array(spec.a_lon, dtype=np.float64), np.array(spec.a_lat, dtype=np.float64)
+
+
+def _empty(spec: LatticeSpec) -> np.ndarray:
+    return np.zeros((0, spec.horizon_steps, 2))
+
+
+def constant_seeds(spec: LatticeSpec, previous: Sequence[tuple[float, float]] | None = None) -> np.ndarray:
     """Hold each longitudinal acceleration of the lattice with no lateral motion, and (first)
     the previous plan's remaining actions continued by its last one or by full braking."""
     n = spec.horizon_steps
-    out = []
-    if previous:
-        out.append((list(previous) + [previous[-1]] * n)[:n])
-        out.append((list(previous) + [(spec.a_lon[0], 0.0)] * n)[:n])
-    out.extend([[(a, 0.0)] * n for a in sorted(spec.a_lon, reverse=True)])
+    order = sorted(spec.a_lon, reverse=True)
+    has_prev = previous is not None and len(previous) > 0
+    out = np.zeros((len(order) + 2 * has_prev, n, 2))
+    if has_prev:
+        prev = np.asarray(previous, dtype=np.float64).reshape(-1, 2)[:n]
+        k = len(prev)
+        out[:2, :k] = prev
+        out[0, k:] = prev[-1]
+        out[1, k:, 0] = spec.a_lon[0]
+    for j, a in enumerate(order):
+        out[2 * has_prev + j, :, 0] = a
     return out
 
 
-def _a_lon_towards(spec: LatticeSpec, v: float, want: float, cap: float) -> float:
-    """The largest lattice acceleration not above ``want`` that keeps the speed under ``cap``."""
-    ok = [a for a in spec.a_lon if a <= want + 1e-9 and v + a * spec.step_s <= cap + 1e-9 and v + a * spec.step_s >= -1e-9]
-    return max(ok) if ok else min(spec.a_lon, key=lambda a: abs(v + a * spec.step_s))
-
-
-def _lateral_step(l: float, v: float, target: float, spec: LatticeSpec) -> float:
-    """The lattice lateral acceleration that heads for ``target`` fastest without overshoot:
-    brake laterally once the stopping distance reaches the remaining offset."""
-    dt = spec.step_s
-    a_stop = max(abs(x) for x in spec.a_lat) or 1.0
-    best, best_err = 0.0, math.inf
-    for a in spec.a_lat:
-        v1 = v + a * dt
-        if abs(v1) > spec.v_lat_max + 1e-9:
-            continue
-        l1 = l + v * dt + 0.5 * a * dt * dt
-        # plain floats: this runs for every step of every lateral seed
-        stop = l1 + (1.0 if v1 > 0 else -1.0 if v1 < 0 else 0.0) * v1 * v1 / (2 * a_stop)
-        err = abs(stop - target) + 1e-3 * abs(a)
-        if err < best_err - 1e-12:
-            best, best_err = a, err
-    return best
-
-
-# An edge's longitudinal and lateral motions are independent (a box of accelerations per
-# step), so a seed is a longitudinal profile zipped with a lateral one, each computed once.
-
-def _lon_profile(s: float, v: float, want: float, n: int, spec: LatticeSpec,
-                 v_cap: Callable[[float], float]) -> tuple[list[float], list[tuple[float, float]]]:
-    """n accelerations towards ``want`` under the cap, and the (s, v_lon) after each."""
-    acc, at = [], []
-    for _ in range(n):
-        a = _a_lon_towards(spec, v, want, v_cap(s))
-        acc.append(a)
-        s, v = lon_step(s, v, a, spec.step_s)
-        at.append((s, v))
-    return acc, at
-
-
-def _lat_profile(l: float, vl: float, target: float, n: int, spec: LatticeSpec) -> list[float]:
-    out = []
-    for _ in range(n):
-        a = _lateral_step(l, vl, target, spec)
-        out.append(a)
-        l, vl = lat_step(l, vl, a, spec.step_s)
-    return out
-
-
-def lateral_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], a_lons: tuple[float, ...],
-                  v_cap: Callable[[float], float]) -> list[Actions]:
-    """Move to each lateral target (e.g. another lane's centre) and stay, accelerating at each
-    of ``a_lons`` as far as the speed cap allows."""
-    n = spec.horizon_steps
-    lons = [_lon_profile(root.s, root.v_lon, want, n, spec, v_cap)[0] for want in a_lons]
-    out = []
-    for target in targets:
-        lat = _lat_profile(root.l, root.v_lat, target, n, spec)
-        out.extend(list(zip(lon, lat)) for lon in lons)
-    return out
-
-
-def slow_then_go_seeds(root: EgoState, spec: LatticeSpec, v_cap: Callable[[float], float],
-                       firsts: tuple[float, ...] = (0.0, -2.0, -4.0), go: float = 4.0) -> list[Actions]:
+def slow_then_go_seeds(root: EgoState, spec: LatticeSpec, caps: SpeedCaps,
+                       firsts: tuple[float, ...] = (0.0, -2.0, -4.0), go: float = 4.0) -> np.ndarray:
     """Active perception along the road: hold or shed speed for the first m steps (each of
     ``firsts``, every m from 1 to the horizon less one), then accelerate at ``go`` as far as
     the speed cap allows, with no lateral motion. Before a blind crest the view opens only
@@ -104,18 +89,15 @@ def slow_then_go_seeds(root: EgoState, spec: LatticeSpec, v_cap: Callable[[float
     constant phases, which neither a constant seed nor a small A* budget spent near the root
     finds."""
     n = spec.horizon_steps
-    out = []
-    for first in firsts:
-        acc, at = _lon_profile(root.s, root.v_lon, first, n - 1, spec, v_cap)
-        for m in range(1, n):
-            s, v = at[m - 1]
-            rest = _lon_profile(s, v, go, n - m, spec, v_cap)[0]
-            out.append([(a, 0.0) for a in acc[:m] + rest])
+    a_lon, _ = _lattice_arrays(spec)
+    out = np.empty((len(firsts) * max(n - 1, 0), n, 2))
+    SK.slow_then_go_into(out, 0, float(root.s), float(root.v_lon), np.asarray(firsts, dtype=np.float64),
+                         float(go), a_lon, float(spec.step_s), caps.starts, caps.values)
     return out
 
 
 def creep_seeds(root: EgoState, spec: LatticeSpec, room: float, speeds: tuple[float, ...] = (1.0, 2.0, 3.0),
-                brake: float = -2.0) -> list[Actions]:
+                brake: float = -2.0) -> np.ndarray:
     """Active perception at a blind junction: approach the creep stop line ``room`` metres
     ahead at a creep speed and stop short of it. For each of ``speeds``: change speed towards
     it (up at the smallest positive lattice acceleration, down at twice ``brake``), hold it
@@ -127,46 +109,32 @@ def creep_seeds(root: EgoState, spec: LatticeSpec, room: float, speeds: tuple[fl
     over-approximations, and the last fraction of a metre before the line may be in one and
     not in the other."""
     if not math.isfinite(room):
-        return []
-    n, dt = spec.horizon_steps, spec.step_s
+        return _empty(spec)
     up = min((a for a in spec.a_lon if a > 0), default=0.0)
     if up == 0.0 or brake not in spec.a_lon or 2 * brake not in spec.a_lon:
-        return []
-    out = []
-    for c in speeds:
-        fits = []
-        for hold in range(n + 1):
-            acts, s, v, held = [], 0.0, root.v_lon, 0
-            for _ in range(n):
-                if held < hold and abs(v - c) > 1e-9:
-                    a = up if v < c else 2 * brake
-                    if (v < c and v + a * dt > c + 1e-9) or (v > c and v + a * dt < c - 1e-9):
-                        a = (c - v) / dt
-                        if a not in spec.a_lon:
-                            a = up if v < c else 2 * brake
-                elif held < hold:
-                    a, held = 0.0, held + 1
-                else:
-                    a = max(brake, -v / dt) + 0.0   # no -0.0 in a plan
-                    if a not in spec.a_lon:
-                        a = brake
-                v1 = max(v + a * dt, 0.0)
-                s += 0.5 * (v + v1) * dt
-                v = v1
-                acts.append((a, 0.0))
-            if s + v * v / (-2 * brake) <= room + 1e-9:
-                fits.append(acts)
-            else:
-                break
-        for acts in fits[-1:-4:-1]:
-            if acts not in out:
-                out.append(acts)
+        return _empty(spec)
+    a_lon, _ = _lattice_arrays(spec)
+    out = np.empty((3 * len(speeds), spec.horizon_steps, 2))
+    rows = SK.creep_into(out, 0, float(root.v_lon), float(room), np.asarray(speeds, dtype=np.float64),
+                         float(brake), float(up), a_lon, float(spec.step_s))
+    return out[:rows]
+
+
+def lateral_seeds(root: EgoState, spec: LatticeSpec, targets: Sequence[float], a_lons: tuple[float, ...],
+                  caps: SpeedCaps) -> np.ndarray:
+    """Move to each lateral target (e.g. another lane's centre) and stay, accelerating at each
+    of ``a_lons`` as far as the speed cap allows."""
+    a_lon, a_lat = _lattice_arrays(spec)
+    out = np.empty((len(targets) * len(a_lons), spec.horizon_steps, 2))
+    SK.lateral_into(out, 0, float(root.s), float(root.l), float(root.v_lon), float(root.v_lat),
+                    np.asarray(targets, dtype=np.float64), np.asarray(a_lons, dtype=np.float64), a_lon, a_lat,
+                    float(spec.step_s), float(spec.v_lat_max), caps.starts, caps.values)
     return out
 
 
-def edge_out_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], v_cap: Callable[[float], float],
+def edge_out_seeds(root: EgoState, spec: LatticeSpec, targets: Sequence[float], caps: SpeedCaps,
                    pairs: tuple[int, ...] = (1, 2, 3), holds: tuple[float, ...] = (0.0, -2.0),
-                   commit: tuple[float, ...] = (4.0, 2.0)) -> list[Actions]:
+                   commit: tuple[float, ...] = (4.0, 2.0)) -> np.ndarray:
     """Active perception: creep sideways towards a target lane in steps that each end at rest
     laterally (one step of the smallest lateral acceleration out, one back: a lattice-exact
     shift of a_small * dt^2), holding or shedding speed, to look past whatever hides that lane;
@@ -174,34 +142,16 @@ def edge_out_seeds(root: EgoState, spec: LatticeSpec, targets: list[float], v_ca
     own, where a continuous lateral drift towards a hidden lane would not be."""
     small = min((a for a in spec.a_lat if a > 0), default=0.0)
     if small == 0.0 or abs(root.v_lat) > 1e-6:
-        return []
-    dt = spec.step_s
-    n_all = spec.horizon_steps
-    pairs = [p for p in pairs if 2 * p < n_all]
+        return _empty(spec)
+    pairs = [p for p in pairs if 2 * p < spec.horizon_steps]
     if not pairs:
-        return []
-    longest = 2 * max(pairs)
-    # per hold: the creep's longitudinal profile and the (s, v) after each of its steps
-    creeps = {hold: _lon_profile(root.s, root.v_lon, hold, longest, spec, v_cap) for hold in holds}
-    out = []
-    for target in targets:
-        d = float(np.sign(target - root.l))
-        # the creep's lateral half and the (l, v_lat) after each of its steps
-        l, vl, lat_c, lat_at = root.l, root.v_lat, [], [(root.l, root.v_lat)]
-        for k in range(longest):
-            al = d * small if k % 2 == 0 else -d * small
-            lat_c.append(al)
-            l, vl = lat_step(l, vl, al, dt)
-            lat_at.append((l, vl))
-        for hold in holds:
-            acc, at = creeps[hold]
-            for n in pairs:
-                m = 2 * n
-                (s, v), (l, vl) = at[m - 1], lat_at[m]
-                prefix = list(zip(acc[:m], lat_c[:m]))
-                lat = _lat_profile(l, vl, target, n_all - m, spec)
-                for want in commit:
-                    out.append(prefix + list(zip(_lon_profile(s, v, want, n_all - m, spec, v_cap)[0], lat)))
+        return _empty(spec)
+    a_lon, a_lat = _lattice_arrays(spec)
+    out = np.empty((len(targets) * len(holds) * len(pairs) * len(commit), spec.horizon_steps, 2))
+    SK.edge_out_into(out, 0, float(root.s), float(root.l), float(root.v_lon), float(root.v_lat),
+                     np.asarray(targets, dtype=np.float64), np.asarray(pairs, dtype=np.int64),
+                     np.asarray(holds, dtype=np.float64), np.asarray(commit, dtype=np.float64), float(small),
+                     a_lon, a_lat, float(spec.step_s), float(spec.v_lat_max), caps.starts, caps.values)
     return out
 
 
@@ -213,18 +163,22 @@ def lane_centres(ctx: PlanningContext, s: float) -> list[float]:
 
 
 def planning_seeds(ctx: PlanningContext, obs: Observation, previous: Actions | None,
-                   slow_then_go: bool = False) -> list[Actions]:
-    """Every seed family for a search from ``obs``; ``slow_then_go`` adds
-    :func:`slow_then_go_seeds` (the hybrid's active perception along the road), except behind
-    an observed vehicle ahead in the ego's lane, where accelerating phases are futile, and
-    :func:`creep_seeds` towards the next creep stop line."""
+                   slow_then_go: bool = False) -> np.ndarray:
+    """Every seed family for a search from ``obs``, one (m, n, 2) array; ``slow_then_go``
+    adds :func:`slow_then_go_seeds` (the hybrid's active perception along the road), except
+    behind an observed vehicle ahead in the ego's lane, where accelerating phases are futile,
+    and :func:`creep_seeds` towards the next creep stop line."""
     spec = ctx.lattice
     ego = obs.ego
+    caps = SpeedCaps.of(ctx)
     centres = lane_centres(ctx, ego.s)
     others = [c for c in centres if abs(c - ego.l) > 1.0]
     go = slow_then_go and math.isinf(leader_room(ctx, obs)(ego))
-    return (constant_seeds(spec, previous)
-            + (slow_then_go_seeds(ego, spec, ctx.speed_limit) if go else [])
-            + (creep_seeds(ego, spec, creep_room(ctx)(ego)) if slow_then_go else [])
-            + lateral_seeds(ego, spec, centres, (4.0, 0.0, -4.0), ctx.speed_limit)
-            + edge_out_seeds(ego, spec, others, ctx.speed_limit))
+    parts = [constant_seeds(spec, previous)]
+    if go:
+        parts.append(slow_then_go_seeds(ego, spec, caps))
+    if slow_then_go:
+        parts.append(creep_seeds(ego, spec, creep_room(ctx)(ego)))
+    parts.append(lateral_seeds(ego, spec, centres, (4.0, 0.0, -4.0), caps))
+    parts.append(edge_out_seeds(ego, spec, others, caps))
+    return np.concatenate(parts)

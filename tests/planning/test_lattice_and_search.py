@@ -130,7 +130,7 @@ def test_creep_seeds_stop_short_of_the_line_and_move_first():
     spec = LatticeSpec(horizon_steps=6)
     for v0, room in ((0.0, 2.75), (0.0, 7.5), (3.0, 5.0), (10.0, 30.0)):
         seeds = creep_seeds(EgoState(s=0.0, l=0.0, v_lon=v0), spec, room)
-        assert seeds, (v0, room)
+        assert len(seeds), (v0, room)
         for acts in seeds:
             assert all(a in spec.a_lon and at == 0.0 for a, at in acts)
             s, v = 0.0, v0
@@ -140,7 +140,7 @@ def test_creep_seeds_stop_short_of_the_line_and_move_first():
             assert s + v * v / 4.0 <= room + 1e-9      # braking at 2 m/s^2 still ends before it
         if v0 == 0.0:
             assert any(acts[0][0] > 0 for acts in seeds)
-    assert creep_seeds(EgoState(s=0.0, l=0.0, v_lon=0.0), spec, float("inf")) == []
+    assert creep_seeds(EgoState(s=0.0, l=0.0, v_lon=0.0), spec, float("inf")).shape == (0, 6, 2)
 
 
 def test_with_a_stop_line_the_search_creeps_up_to_it_instead_of_waiting():
@@ -155,7 +155,7 @@ def test_with_a_stop_line_the_search_creeps_up_to_it_instead_of_waiting():
     root = EgoState(s=0.0, l=0.0, v_lon=0.0)
     res = search(root, spec, actions, lambda s: 13.0, 4.0, ok, lambda s, l, al, at: 0.02 * np.abs(al),
                  max_expansions=100000, max_checks=100000, stop_line=room,
-                 seeds=constant_seeds(spec) + creep_seeds(root, spec, line))
+                 seeds=np.concatenate((constant_seeds(spec), creep_seeds(root, spec, line))))
     assert res.complete and res.nodes[1].state.s > 0.0
     assert line - 0.75 <= res.nodes[-1].state.s <= line and res.nodes[-1].state.v_lon <= 1.0
 

@@ -134,6 +134,9 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
 #: progress, and beats the acceleration penalties of a last creep of 0.25-0.5 m (a tenth of a
 #: second sooner at the line is worth 0.2 m).
 ARRIVAL_COST = 2.0
+# [m] how far below zero a plan's tail cost can come by rounding, with room to spare (it is
+# cap * tail_s less a reach of at most max_progress, plus an arrival cost >= 0: off by ulps)
+TAIL_SLACK = 1e-6
 
 
 def time_to_stop_at(d: float, v0: float, v_cap: float, a: float, b: float) -> float:
@@ -212,15 +215,13 @@ class _Search:
                                                              -min(self.spec.a_lon)), self.tail)
         return self.cap_root * self.tail - reach + arrival
 
-    def seed_plans(self, acts: np.ndarray) -> tuple[list[float], list[int], np.ndarray, np.ndarray]:
-        """What each seed of ``acts`` ((m, n, 2) whole-horizon actions) would cost if it passed
-        every check (no checks run here), for every seed whose kinematics stay inside the
-        lattice's limits: (their costs, their indices into ``acts``, the states (m, n, 4) and
-        the edge costs (m, n) of all seeds, the last edge's including the tail for those
-        kept). Reference: ``seeds_reference.seed_plans_reference``."""
+    def seed_edges(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The kinematics and edge costs of every seed of ``acts`` ((m, n, 2) whole-horizon
+        actions) at once, tails left out: (indices of the seeds that stay inside the lattice's
+        limits, states (m, n, 4), edge costs (m, n))."""
         m, n_steps, dt, root = len(acts), self.n_steps, self.dt, self.root
         if m == 0:
-            return [], [], np.empty((0, n_steps, 4)), np.empty((0, n_steps))
+            return np.empty(0, dtype=np.int64), np.empty((0, n_steps, 4)), np.empty((0, n_steps))
         X, s_from = SEEDS.seed_rollouts(root.s, root.l, root.v_lon, root.v_lat, acts, dt)
         if self.v_cap_many is not None:
             cap = self.v_cap_many(s_from.ravel()).reshape(m, n_steps)
@@ -230,11 +231,48 @@ class _Search:
         cost = np.maximum(cap * dt - (X[:, :, 0] - s_from), 0.0)
         cost += self.penalty(X[:, :, 0].ravel(), X[:, :, 1].ravel(), acts[:, :, 0].ravel(),
                              acts[:, :, 1].ravel()).reshape(m, n_steps)
-        idx = np.flatnonzero(ok)
-        t_end = self.times[-1]
-        cost[idx, -1] += [self.tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=t_end))
-                          for fs, fl, fv, fvl in X[idx, -1].tolist()]
+        return np.flatnonzero(ok), X, cost
+
+    def seed_tail(self, X: np.ndarray, i: int) -> float:
+        fs, fl, fv, fvl = X[i, -1].tolist()
+        return self.tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=self.times[-1]))
+
+    def seed_plans(self, acts: np.ndarray) -> tuple[list[float], list[int], np.ndarray, np.ndarray]:
+        """What each seed of ``acts`` would cost if it passed every check (no checks run here),
+        for every seed that stays inside the lattice's limits: (their costs, their indices into
+        ``acts``, the states (m, n, 4) and the edge costs (m, n) of all seeds, the last edge's
+        including the tail for those kept). Reference: ``seeds_reference.seed_plans_reference``."""
+        idx, X, cost = self.seed_edges(acts)
+        cost[idx, -1] += [self.seed_tail(X, i) for i in idx.tolist()]
         return SEEDS.row_totals(cost[idx]).tolist(), idx.tolist(), X, cost
+
+    def seeds_cheapest_first(self, acts: np.ndarray):
+        """Yield (cost, index, states (n, 4), edge costs (n,)) of the seeds in the order of
+        ``sorted(zip(*seed_plans(acts)[:2]))``, stopping once none left could beat the incumbent.
+
+        A seed's tail is computed only when it may come next: a tail is never negative (up to
+        rounding), so a seed costs at least its cost without the tail less ``TAIL_SLACK``, and a
+        seed whose lower bound exceeds the cheapest complete cost by more cannot precede it."""
+        idx, X, cost = self.seed_edges(acts)
+        bounds = sorted(zip(SEEDS.row_totals(cost[idx]).tolist(), idx.tolist()))
+        ready: list[tuple[float, int]] = []
+        p = 0
+        while True:
+            while p < len(bounds) and (not ready or bounds[p][0] - TAIL_SLACK <= ready[0][0]):
+                if self.incumbent is not None and bounds[p][0] - TAIL_SLACK >= self.incumbent.g:
+                    p = len(bounds)   # neither it nor any after it can beat the incumbent
+                    break
+                i = bounds[p][1]
+                p += 1
+                cost[i, -1] += self.seed_tail(X, i)
+                g = 0.0
+                for c in cost[i].tolist():
+                    g += c
+                heapq.heappush(ready, (g, i))
+            if not ready:
+                return
+            g, i = heapq.heappop(ready)
+            yield g, i, X[i], cost[i]
 
     def seed_incumbent(self, seeds) -> None:
         """Check the seeds cheapest first: the first that passes is the incumbent, and every
@@ -243,11 +281,10 @@ class _Search:
         n_steps, times, accept = self.n_steps, self.times, self.accept
         acts = seed_actions(seeds, n_steps)
         seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
-        totals, idx, X, edge_costs = self.seed_plans(acts)
-        for cost, i in sorted(zip(totals, idx)):
+        for cost, i, states, costs in self.seeds_cheapest_first(acts):
             if (self.incumbent is not None and cost >= self.incumbent.g) or self.generated >= self.max_checks:
                 break
-            states, costs = X[i].tolist(), edge_costs[i].tolist()
+            states, costs = states.tolist(), costs.tolist()
             node = self.start
             for k, (a_lon, a_lat) in enumerate(acts[i].tolist()):
                 key = (node, a_lon, a_lat)

@@ -269,3 +269,28 @@ def test_planning_seeds_equal_the_reference_on_every_builtin_first_state(first_s
             assert fast_calls == ref_calls and path_of(fast.incumbent) == path_of(ref.incumbent), (name, view.ego)
             incumbents += fast.incumbent is not None
     assert total > 20 * 7 * 4 * 20 and incumbents > 20 * 7 // 2, (total, incumbents)
+
+
+def test_a_tail_cost_is_never_below_zero_by_more_than_rounding():
+    """What the lazy seed order rests on: a seed's cost without its tail is a lower bound of its
+    cost, up to ``TAIL_SLACK``. Over random final states, caps, leader rooms and stop lines
+    (ahead, at, behind, none) the tail cost is at least -1e-12 m, and zero where the plan
+    ends at the cap with room ahead (the bound is tight)."""
+    from occsim.planning.astar import TAIL_SLACK
+
+    rng = np.random.default_rng(9)
+    spec = LatticeSpec()
+    lowest, zeros = math.inf, 0
+    for _ in range(4000):
+        cap = float(rng.uniform(3.0, 40.0))
+        room = float(rng.choice([math.inf, rng.uniform(0.0, 200.0), 0.0]))
+        line = float(rng.choice([math.inf, rng.uniform(-5.0, 300.0), 0.0]))
+        root = EgoState(s=0.0, l=0.0, v_lon=cap)
+        search = _Search(root, spec, edge_actions(spec, EgoLimits()), lambda s: cap, float(rng.choice([2.0, 4.0])),
+                         None, None, None, 10, 10, lambda st: room, None,
+                         (lambda st: line - st.s) if rng.random() < 0.5 else None)
+        v = float(rng.choice([cap, cap - 1e-9, rng.uniform(0.0, cap), rng.uniform(cap, cap + 5.0), 0.0]))
+        tail = search.tail_cost(EgoState(s=float(rng.uniform(0.0, 100.0)), l=0.0, v_lon=v, t=5.0))
+        lowest = min(lowest, tail)
+        zeros += tail == 0.0
+    assert -1e-12 <= lowest and TAIL_SLACK > 1e3 * 1e-12 and zeros > 200, (lowest, zeros)

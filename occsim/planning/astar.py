@@ -21,7 +21,7 @@ import numpy as np
 from occsim.game.ego import EgoState
 from occsim.planning import _search_kernels as SK
 from occsim.planning import _seed_kernels as SEEDS
-from occsim.planning.lattice import LatticeSpec, edge_ends, node_key
+from occsim.planning.lattice import LatticeSpec, node_key
 
 
 @dataclass(eq=False, slots=True)
@@ -95,7 +95,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     and safety checks) and returns its payload. ``penalty(s, l, a_lon, a_lat)`` gives the
     planner's extra cost of the edges ending at (s, l) with those accelerations, for arrays.
     ``seeds`` are whole action sequences tried first (e.g. constant decelerations, the
-    previous plan; an (m, n, 2) array or lists of (a_lon, a_lat), see ``seed_actions``): the cheapest that passes every check becomes the incumbent, which bounds
+    previous plan; an (m, n, 2) array or lists of (a_lon, a_lat), see ``seed_actions``): the
+    cheapest that passes every check becomes the incumbent, which bounds
     the search (nodes that cannot beat it are not expanded) and is returned if the budget runs
     out first. Seeds count against the check budget like any node: they stop when it is
     spent (a replan's time stays bounded). Without a complete plan the

@@ -44,6 +44,7 @@ class SpeedCaps:
 
     @staticmethod
     def of(ctx: PlanningContext) -> "SpeedCaps":
+        """The route's speed limits of ``ctx``."""
         return SpeedCaps(np.ascontiguousarray(ctx.limit_starts, dtype=np.float64),
                          np.ascontiguousarray(ctx.limit_values, dtype=np.float64))
 

@@ -235,7 +235,8 @@ def planning_seeds(ctx: PlanningContext, obs: Observation, previous: Actions | N
             + edge_out_seeds(ego, spec, others, ctx.speed_limit))
 
 
-def seed_plans_reference(search, seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
+def seed_plans_reference(search, seqs: list
+                         ) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
     """``astar._Search.seed_plans`` of the search ``search`` step by step in numpy: (cost,
     index, states (n, 4), actions, edge costs) of every seed whose kinematics stay inside the
     lattice's limits (what each plan would cost if it passed every check)."""

@@ -15,7 +15,7 @@ import pytest
 from occsim.game.ego import EgoLimits, EgoState
 from occsim.planning import seeds as S
 from occsim.planning import seeds_reference as R
-from occsim.planning.astar import _Search, seed_actions
+from occsim.planning.astar import _Search
 from occsim.planning.lattice import LatticeSpec, edge_actions
 
 SPECS = (

@@ -141,13 +141,14 @@ def _grow(F, I, n):
 
 
 @njit(cache=True)
-def search_loop(root, step, E, D, seed_x, seed_a, seed_c, seed_g):
+def search_loop(root, step, E, D, seed_x, seed_a, seed_c):
     """The search from ``root`` = (s, l, v_lon, v_lat, t) with ``step`` (``SearchStep``),
     ``E`` (``SearchEnv``) and the planner's check data ``D`` (``_node_checks``): the seeds
     first (``astar._Search.seed_incumbent``), then the A* loop.
 
-    Seeds, cheapest first: states (m, n, 4) after each edge, actions (m, n, 2), edge costs
-    (m, n) and total costs (m,) (``astar._Search.seed_plans``).
+    Seeds (``astar._Search.seed_rows``): states (m, n, 4) after each edge, actions (m, n, 2),
+    edge costs (m, n) without the tail, which is added here (``seed_plans``), and are checked
+    cheapest first, ties in the given order.
 
     Returns (status ``RES_*``, path (k + 1, N_F) float columns from the root, expanded,
     generated)."""
@@ -172,7 +173,17 @@ def search_loop(root, step, E, D, seed_x, seed_a, seed_c, seed_g):
     generated = 0
     incumbent = -1
     seen = Dict.empty(key_type=_SEEN, value_type=types.int64)
-    for q in range(seed_g.shape[0]):
+    m = seed_c.shape[0]
+    seed_g = np.empty(m)
+    for q in range(m):
+        seed_c[q, n_steps - 1] += tail_cost(E, step, seed_x[q, n_steps - 1, 0], seed_x[q, n_steps - 1, 1],
+                                           seed_x[q, n_steps - 1, 2])
+        g = 0.0
+        for k in range(n_steps):
+            g += seed_c[q, k]
+        seed_g[q] = g
+    order = np.argsort(seed_g, kind="mergesort")   # stable: ties keep the given order
+    for q in order:
         if (incumbent >= 0 and seed_g[q] >= F[incumbent, F_G]) or generated >= E.max_checks:
             break
         node = 0

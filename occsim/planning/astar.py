@@ -20,7 +20,8 @@ import numpy as np
 
 from occsim.game.ego import EgoState
 from occsim.planning import _search_kernels as SK
-from occsim.planning.lattice import LatticeSpec, edge_ends, node_key
+from occsim.planning import _seed_kernels as SEEDS
+from occsim.planning.lattice import LatticeSpec, node_key
 
 
 @dataclass(eq=False, slots=True)
@@ -84,7 +85,7 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
            penalty: Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray],
            root_payload: object = None,
            max_expansions: int = 4000, max_checks: int = 100000,
-           seeds: list[list[tuple[float, float]]] | None = None,
+           seeds: np.ndarray | list[list[tuple[float, float]]] | None = None,
            tail_room: Callable[[EgoState], float] | None = None,
            v_cap_many: Callable[[np.ndarray], np.ndarray] | None = None,
            stop_line: Callable[[EgoState], float] | None = None, compiled=None) -> SearchResult:
@@ -94,7 +95,8 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
     and safety checks) and returns its payload. ``penalty(s, l, a_lon, a_lat)`` gives the
     planner's extra cost of the edges ending at (s, l) with those accelerations, for arrays.
     ``seeds`` are whole action sequences tried first (e.g. constant decelerations, the
-    previous plan): the cheapest that passes every check becomes the incumbent, which bounds
+    previous plan; an (m, n, 2) array or lists of (a_lon, a_lat), see ``seed_actions``): the
+    cheapest that passes every check becomes the incumbent, which bounds
     the search (nodes that cannot beat it are not expanded) and is returned if the budget runs
     out first. Seeds count against the check budget like any node: they stop when it is
     spent (a replan's time stays bounded). Without a complete plan the
@@ -136,6 +138,9 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
 #: progress, and beats the acceleration penalties of a last creep of 0.25-0.5 m (a tenth of a
 #: second sooner at the line is worth 0.2 m).
 ARRIVAL_COST = 2.0
+# [m] how far below zero a plan's tail cost can come by rounding, with room to spare (it is
+# cap * tail_s less a reach of at most max_progress, plus an arrival cost >= 0: off by ulps)
+TAIL_SLACK = 1e-6
 
 
 def time_to_stop_at(d: float, v0: float, v_cap: float, a: float, b: float) -> float:
@@ -153,6 +158,18 @@ def time_to_stop_at(d: float, v0: float, v_cap: float, a: float, b: float) -> fl
     d_acc = (v_cap * v_cap - v0 * v0) / (2.0 * a)
     d_brk = v_cap * v_cap / (2.0 * b)
     return (v_cap - v0) / a + (d - d_acc - d_brk) / v_cap + v_cap / b
+
+
+def seed_actions(seeds, n_steps: int) -> np.ndarray:
+    """Whole-horizon seeds as one (m, n_steps, 2) float64 array: an (m, >= n_steps, 2) array
+    cut to the horizon, or action sequences (lists of (a_lon, a_lat)) of which those shorter
+    than the horizon are dropped and the rest cut to it."""
+    if isinstance(seeds, np.ndarray):
+        if seeds.ndim != 3 or seeds.shape[1] < n_steps:
+            return np.empty((0, n_steps, 2))
+        return np.ascontiguousarray(seeds[:, :n_steps], dtype=np.float64)
+    seqs = [q[:n_steps] for q in seeds or () if len(q) >= n_steps]
+    return np.array(seqs, dtype=np.float64).reshape(len(seqs), n_steps, 2)
 
 
 class _Search:
@@ -203,67 +220,97 @@ class _Search:
                                                              -min(self.spec.a_lon)), self.tail)
         return self.cap_root * self.tail - reach + arrival
 
-    def seed_plans(self, seqs: list) -> list[tuple[float, int, np.ndarray, list[tuple[float, float]], list[float]]]:
-        """(cost, index, states (n, 4), actions, edge costs) of every seed whose kinematics
-        stay inside the lattice's limits, computed for all seeds at once: what each plan would
-        cost if it passed every check (no checks run here), with ``lattice.edge_ends``."""
-        if not seqs:
-            return []
-        n_steps, dt, root, v_cap, v_cap_many = self.n_steps, self.dt, self.root, self.v_cap, self.v_cap_many
-        acts = np.array(seqs, dtype=np.float64).reshape(len(seqs), n_steps, 2)
-        m = len(seqs)
-        X = np.empty((m, n_steps, 4))
-        cost = np.empty((m, n_steps))
-        s, l, v, vl = (np.full(m, x) for x in (root.s, root.l, root.v_lon, root.v_lat))
-        ok = np.ones(m, dtype=bool)
-        for k in range(n_steps):
-            cap = v_cap_many(s) if v_cap_many is not None else np.array([v_cap(x) for x in s.tolist()])
-            s1, l, v, vl = edge_ends(s, l, v, vl, acts[:, k, 0], acts[:, k, 1], dt)
-            ok &= (v <= cap + 1e-9) & (np.abs(vl) <= self.spec.v_lat_max + 1e-9)
-            cost[:, k] = np.maximum(cap * dt - (s1 - s), 0.0)
-            s = s1
-            X[:, k] = np.column_stack((s, l, v, vl))
+    def seed_edges(self, acts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The kinematics and edge costs of every seed of ``acts`` ((m, n, 2) whole-horizon
+        actions) at once, tails left out: (indices of the seeds that stay inside the lattice's
+        limits, states (m, n, 4), edge costs (m, n))."""
+        m, n_steps, dt, root = len(acts), self.n_steps, self.dt, self.root
+        if m == 0:
+            return np.empty(0, dtype=np.int64), np.empty((0, n_steps, 4)), np.empty((0, n_steps))
+        X, s_from = SEEDS.seed_rollouts(root.s, root.l, root.v_lon, root.v_lat, acts, dt)
+        if self.v_cap_many is not None:
+            cap = self.v_cap_many(s_from.ravel()).reshape(m, n_steps)
+        else:
+            cap = np.array([self.v_cap(x) for x in s_from.ravel().tolist()]).reshape(m, n_steps)
+        ok = ((X[:, :, 2] <= cap + 1e-9) & (np.abs(X[:, :, 3]) <= self.spec.v_lat_max + 1e-9)).all(axis=1)
+        cost = np.maximum(cap * dt - (X[:, :, 0] - s_from), 0.0)
         cost += self.penalty(X[:, :, 0].ravel(), X[:, :, 1].ravel(), acts[:, :, 0].ravel(),
                              acts[:, :, 1].ravel()).reshape(m, n_steps)
-        out = []
-        for i in np.nonzero(ok)[0].tolist():
-            costs = cost[i].tolist()
-            fs, fl, fv, fvl = X[i, -1].tolist()
-            costs[-1] += self.tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=self.times[-1]))
-            g = 0.0
-            for c in costs:
-                g += c
-            out.append((g, i, X[i], [(float(x), float(y)) for x, y in acts[i].tolist()], costs))
-        return out
+        return np.flatnonzero(ok), X, cost
 
-    def seed_order(self, seeds) -> list:
-        """``seed_plans`` of the seeds long enough, cheapest first (ties: in the given order)."""
-        n_steps = self.n_steps
-        return sorted(self.seed_plans([q[:n_steps] for q in seeds or () if len(q) >= n_steps]),
-                      key=lambda p: (p[0], p[1]))
+    def seed_tail(self, X: np.ndarray, i: int) -> float:
+        fs, fl, fv, fvl = X[i, -1].tolist()
+        return self.tail_cost(EgoState(s=fs, l=fl, v_lon=fv, v_lat=fvl, t=self.times[-1]))
+
+    def seed_plans(self, acts: np.ndarray) -> tuple[list[float], list[int], np.ndarray, np.ndarray]:
+        """What each seed of ``acts`` would cost if it passed every check (no checks run here),
+        for every seed that stays inside the lattice's limits: (their costs, their indices into
+        ``acts``, the states (m, n, 4) and the edge costs (m, n) of all seeds, the last edge's
+        including the tail for those kept). Reference: ``seeds_reference.seed_plans_reference``."""
+        idx, X, cost = self.seed_edges(acts)
+        cost[idx, -1] += [self.seed_tail(X, i) for i in idx.tolist()]
+        return SEEDS.row_totals(cost[idx]).tolist(), idx.tolist(), X, cost
+
+    def seeds_cheapest_first(self, acts: np.ndarray):
+        """Yield (cost, index, states (n, 4), edge costs (n,)) of the seeds in the order of
+        ``sorted(zip(*seed_plans(acts)[:2]))``, stopping once none left could beat the incumbent.
+
+        A seed's tail is computed only when it may come next: a tail is never negative (up to
+        rounding), so a seed costs at least its cost without the tail less ``TAIL_SLACK``, and a
+        seed whose lower bound exceeds the cheapest complete cost by more cannot precede it."""
+        idx, X, cost = self.seed_edges(acts)
+        bounds = sorted(zip(SEEDS.row_totals(cost[idx]).tolist(), idx.tolist()))
+        ready: list[tuple[float, int]] = []
+        p = 0
+        while True:
+            while p < len(bounds) and (not ready or bounds[p][0] - TAIL_SLACK <= ready[0][0]):
+                if self.incumbent is not None and bounds[p][0] - TAIL_SLACK >= self.incumbent.g:
+                    p = len(bounds)   # neither it nor any after it can beat the incumbent
+                    break
+                i = bounds[p][1]
+                p += 1
+                cost[i, -1] += self.seed_tail(X, i)
+                g = 0.0
+                for c in cost[i].tolist():
+                    g += c
+                heapq.heappush(ready, (g, i))
+            if not ready:
+                return
+            g, i = heapq.heappop(ready)
+            yield g, i, X[i], cost[i]
+
+    def seed_rows(self, seeds) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The seeds that stay inside the lattice's limits, in the given order, for the
+        compiled search (which adds the tails and orders them itself): states (m, n, 4),
+        actions (m, n, 2), edge costs (m, n) without the tail."""
+        acts = seed_actions(seeds, self.n_steps)
+        idx, X, cost = self.seed_edges(acts)
+        return X[idx], np.ascontiguousarray(acts[idx], dtype=np.float64), cost[idx]
 
     def seed_incumbent(self, seeds) -> None:
         """Check the seeds cheapest first: the first that passes is the incumbent, and every
         seed that could not beat it costs no check. They share prefixes (the edge-out creeps,
         the previous plan), so each (node, action) is checked once."""
-        times, accept = self.times, self.accept
+        n_steps, times, accept = self.n_steps, self.times, self.accept
+        acts = seed_actions(seeds, n_steps)
         seen: dict[tuple[Node, float, float], Node | None] = {}   # nodes hash by identity
-        order = self.seed_order(seeds)
-        for cost, _, states, acts, costs in order:
+        for cost, i, states, costs in self.seeds_cheapest_first(acts):
             if (self.incumbent is not None and cost >= self.incumbent.g) or self.generated >= self.max_checks:
                 break
+            states, costs = states.tolist(), costs.tolist()
             node = self.start
-            for k, (a, c) in enumerate(zip(acts, costs)):
-                key = (node, a[0], a[1])
+            for k, (a_lon, a_lat) in enumerate(acts[i].tolist()):
+                key = (node, a_lon, a_lat)
                 if key not in seen:
                     if self.generated >= self.max_checks:
                         node = None
                         break
                     self.generated += 1
-                    cs, cl, cv, cvl = states[k].tolist()
+                    cs, cl, cv, cvl = states[k]
                     child = EgoState(s=cs, l=cl, v_lon=cv, v_lat=cvl, t=times[k])
+                    a = (a_lon, a_lat)
                     ok, payload = accept(node, child, a)
-                    seen[key] = Node(k=node.k + 1, state=child, action=a, g=node.g + c, parent=node,
+                    seen[key] = Node(k=node.k + 1, state=child, action=a, g=node.g + costs[k], parent=node,
                                      payload=payload) if ok else None
                 node = seen[key]
                 if node is None:
@@ -358,7 +405,7 @@ class _Search:
             self.counter += 1
 
     def run_compiled(self, seeds) -> SearchResult:
-        rows, complete = self.compiled.run(self, self.seed_order(seeds))
+        rows, complete = self.compiled.run(self, *self.seed_rows(seeds))
         node = None
         for k, (state, action, g) in enumerate(rows):
             node = self.start if k == 0 else Node(k=k, state=state, action=action, g=g, parent=node)

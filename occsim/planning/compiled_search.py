@@ -57,19 +57,15 @@ class CompiledSearch:
             float(CLEARANCE_M), bool(self.stop_line), np.ascontiguousarray(line, dtype=np.float64),
             float(grid.s0), float(grid.ds), int(grid.n_s), float(ARRIVAL_COST))
 
-    def run(self, search, order: list) -> tuple[list, bool]:
-        """``search`` (an ``astar._Search``) with its seeds ``order`` (``seed_order``): the
-        plan's nodes as (state, action, g) from the root and whether it is complete."""
+    def run(self, search, seed_x: np.ndarray, seed_a: np.ndarray, seed_c: np.ndarray) -> tuple[list, bool]:
+        """``search`` (an ``astar._Search``) with its seeds (``seed_rows``: states, actions and
+        edge costs without the tail): the plan's nodes as (state, action, g) from the root and
+        whether it is complete."""
         root, n = search.root, search.n_steps
-        m = len(order)
-        seed_x, seed_a = np.zeros((m, n, 4)), np.zeros((m, n, 2))
-        seed_c, seed_g = np.zeros((m, n)), np.zeros(m)
-        for i, (g, _, states, acts, costs) in enumerate(order):
-            seed_x[i], seed_a[i], seed_c[i], seed_g[i] = states, acts, costs, g
         E = self.env(n, search.times[-1], search.max_expansions, search.max_checks)
         status, path, expanded, generated = AK.search_loop(
             (float(root.s), float(root.l), float(root.v_lon), float(root.v_lat), float(root.t)), search.step, E,
-            self.check, seed_x, seed_a, seed_c, seed_g)
+            self.check, np.ascontiguousarray(seed_x), seed_a, np.ascontiguousarray(seed_c))
         search.expanded, search.generated = int(expanded), int(generated)
         rows = [(root if q == 0 else EgoState(s=r[F_S], l=r[F_L], v_lon=r[F_V], v_lat=r[F_VL], t=r[F_T]),
                  (r[F_ALON], r[F_ALAT]), r[F_G]) for q, r in enumerate(path.tolist())]

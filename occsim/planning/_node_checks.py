@@ -12,7 +12,10 @@ chosen by the type of ``D`` when the search compiles:
   set observes the field of view predicted at the parent's pose and steps to the child's time,
   the child's follower flags are set along the edge, and PlanSafe must hold at the child
   against that set and the adversaries' reach. Each checked node keeps its set in the check
-  data (``priors``), the set its children start from once computed (``children``).
+  data (``priors``), the set its children start from once computed (``children``);
+- ``BaselineCheck``: that edge check, then the FRS baseline's (``baseline.BaselinePlanner``'s
+  ``accept``): the edge's ticks clear of the forward-reachable occupancy, and from the child
+  a full stop clear of it too; at the horizon, that stop in the own lane, centred, ending in Ω.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import math
 
 from occsim.game.kernels.binding import bound_row_kernel
 from occsim.game.kernels.context import KernelObserved, KernelShadows
+from occsim.game.kernels.omega import omega_ok
 from occsim.game.kernels.plan_safe import plan_safe_kernel
 from occsim.hidden.kernels.intervals import intervals_from_mask
 from occsim.hidden.kernels.layout import BOUND, BOUND_YES, HI, LANE, LO, OPEN, VHI
@@ -33,6 +37,7 @@ from occsim.hidden.kernels.step import observe_step_kernel, step_kernel
 from occsim.perception.kernels.layout import OccluderArrays
 from occsim.perception.kernels.pose import one_pose
 from occsim.planning._clearance_kernels import edge_clear
+from occsim.planning._frs_kernels import poses_clear
 from occsim.planning._node_store import F_ALAT, F_ALON, F_L, F_S, F_T, F_V, F_VL, I_K
 
 EDGE_CHECK_FIELDS = (
@@ -117,6 +122,32 @@ class HybridCheck(structref.StructRefProxy):
 
 
 structref.define_proxy(HybridCheck, HybridCheckType, list(HYBRID_CHECK_FIELDS))
+
+
+BASELINE_CHECK_FIELDS = (
+    "edge",          # the EdgeCheck of the search
+    "frs",           # the forward-reachable occupancy per tick (FrsScene)
+    "psi_max",       # heading half-range of the occupancy grid [rad]
+    "n_ticks",       # last tick of the occupancy
+    "per_edge", "n_steps", "dt", "tick",   # ticks per planning edge, edges, their lengths [s]
+    "a_min",         # ego's hardest braking, negative [m/s^2]
+    "lane_start_s", "lane_width", "ego_width",   # route lanes: starts [m], widths [m]; ego [m]
+    "C",             # the game's kernel context (Ω)
+    "no_vehicles", "no_vehicles_t",   # KernelObserved of no vehicle, and its time [s]
+)
+
+
+@structref.register
+class BaselineCheckType(types.StructRef):
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(typ)) for name, typ in fields)
+
+
+class BaselineCheck(structref.StructRefProxy):
+    """The FRS baseline's check data (fields: ``BASELINE_CHECK_FIELDS``)."""
+
+
+structref.define_proxy(BaselineCheck, BaselineCheckType, list(BASELINE_CHECK_FIELDS))
 
 
 def check_node(D, F, I, parent, child):
@@ -248,6 +279,83 @@ def _hybrid_ok(D, F, I, parent, child):
     return True
 
 
+@njit(cache=True)
+def _frs_clear(D, s, l, v, vl, ticks):
+    """``baseline.FrsOccupancy.clear`` of the poses (arrays) at their ticks."""
+    n = s.shape[0]
+    psi = np.zeros(n)
+    for q in range(n):
+        if v[q] > 1e-3 or abs(vl[q]) > 1e-3:
+            psi[q] = min(max(np.arctan2(vl[q], max(v[q], 1e-3)), -D.psi_max), D.psi_max)
+        ticks[q] = min(ticks[q], D.n_ticks)
+    return poses_clear(s, l, psi, ticks, D.frs)
+
+
+@njit(cache=True)
+def _braking_clear(D, s0, l0, v0, tick):
+    """``BaselinePlanner._braking_clear``: full braking straight on from (s0, l0, v0) stays
+    clear of the occupancy from ``tick`` on; and where it stops [m]."""
+    a = D.a_min
+    t_stop = v0 / -a
+    n = int(math.ceil(t_stop / D.tick - 1e-9))
+    ok = True
+    if n:
+        s = np.empty(n)
+        v = np.empty(n)
+        ticks = np.empty(n, dtype=np.int64)
+        for q in range(n):
+            tt = min(D.tick * (q + 1), t_stop)
+            s[q] = s0 + v0 * tt + 0.5 * a * tt * tt
+            v[q] = max(v0 + a * tt, 0.0)
+            ticks[q] = tick + q + 1
+        ok = _frs_clear(D, s, np.full(n, l0), v, np.zeros(n), ticks)
+    return ok, s0 + v0 * t_stop / 2
+
+
+@njit(cache=True)
+def _baseline_ok(D, F, I, parent, child):
+    if not _edge_ok(D.edge, F, parent, child):
+        return False
+    kp = I[parent, I_K]
+    # the edge's ticks (lattice.rollout_edge)
+    n = int(round(D.dt / D.tick))
+    s0, l0, v0, vl0 = F[parent, F_S], F[parent, F_L], F[parent, F_V], F[parent, F_VL]
+    a_lon, a_lat = F[child, F_ALON], F[child, F_ALAT]
+    s = np.empty(n)
+    l = np.empty(n)
+    v = np.empty(n)
+    vl = np.empty(n)
+    ticks = np.empty(n, dtype=np.int64)
+    base = kp * D.per_edge
+    for q in range(n):
+        ts = D.tick * (q + 1)
+        tt = min(ts, v0 / -a_lon) if a_lon < 0 else ts
+        s[q] = s0 + v0 * tt + 0.5 * a_lon * tt * tt
+        l[q] = l0 + vl0 * ts + 0.5 * a_lat * ts * ts
+        v[q] = max(v0 + a_lon * tt, 0.0)
+        vl[q] = vl0 + a_lat * ts
+        ticks[q] = base + q + 1
+    if not _frs_clear(D, s, l, v, vl, ticks):
+        return False
+    tick = (kp + 1) * D.per_edge
+    cs, cl, cv, cvl = F[child, F_S], F[child, F_L], F[child, F_V], F[child, F_VL]
+    if kp + 1 < D.n_steps:
+        # every node must keep a braking escape
+        return _braking_clear(D, cs, cl, cv, tick)[0]
+    # the fail-safe ending: own lane, centred, a full stop clear of the occupancy, in Ω
+    starts = D.lane_start_s
+    k = np.searchsorted(starts, cs, side="right") - 1
+    k = min(max(k, 0), starts.shape[0] - 1)
+    if not (abs(cl) <= (D.lane_width[k] - D.ego_width) / 2 and abs(cvl) < 1e-6):
+        return False
+    ok, s_stop = _braking_clear(D, cs, cl, cv, tick)
+    if not ok:
+        return False
+    e = D.no_vehicles
+    o = KernelObserved(e.lane, e.s, e.v, e.length, e.width, e.x, e.y, e.yaw, F[child, F_T] - D.no_vehicles_t)
+    return omega_ok(D.C, o, s_stop, cl, 0.0, 0.0, 0.0)[0]
+
+
 @overload(check_node, jit_options={"cache": True})
 def _check_node(D, F, I, parent, child):
     if isinstance(D, EdgeCheckType):
@@ -257,5 +365,9 @@ def _check_node(D, F, I, parent, child):
     if isinstance(D, HybridCheckType):
         def impl(D, F, I, parent, child):
             return _hybrid_ok(D, F, I, parent, child)
+        return impl
+    if isinstance(D, BaselineCheckType):
+        def impl(D, F, I, parent, child):
+            return _baseline_ok(D, F, I, parent, child)
         return impl
     return None

@@ -13,17 +13,23 @@ import numpy as np
 
 from occsim.game.safe_set import inv_safe_state
 from occsim.game.ego import EgoState
+from occsim.game.observed import Observed
 from occsim.hidden.shadows import ShadowArrays
 from occsim.planning import _frs_kernels as K
 from occsim.planning.astar import Node, search
 from occsim.planning.seeds import planning_seeds
 from occsim.planning.base import Observation, PlannerKind
 from occsim.planning.clearance import EdgeChecker, TICK_S, lane_penalties, leader_room
+from occsim.planning._node_checks import BaselineCheck
+from occsim.planning.compiled_search import CompiledSearch
 from occsim.planning.context import PlanningContext
 from occsim.planning.lattice import rollout_edge
 from occsim.planning.mode_machine import ModeMachinePlanner
 from occsim.planning.plan import Plan
 from occsim.planning.threats import AdversaryReach, threat_shadows
+
+
+_NO_VEHICLES = Observed.empty()
 
 
 class FrsOccupancy:
@@ -85,8 +91,10 @@ class BaselinePlanner(ModeMachinePlanner):
     kind = PlannerKind.BASELINE
     claims_safe = True  # FRS avoidance verifies every executed tick (docs/DESIGN.md §1.11)
 
-    def __init__(self, ctx: PlanningContext, max_expansions: int = 1500, max_checks: int = 600):
+    def __init__(self, ctx: PlanningContext, max_expansions: int = 1500, max_checks: int = 600,
+                 compiled: bool = True):
         super().__init__(ctx)
+        self.compiled = compiled   # False: the Python search loop (the compiled one's reference)
         self.max_expansions = max_expansions
         self.max_checks = max_checks
 
@@ -124,6 +132,16 @@ class BaselinePlanner(ModeMachinePlanner):
         brake = int(math.ceil(self.ctx.game.v_cap / -self.ctx.limits.a_lon_min / TICK_S)) + 1
         return int(round(steps * self.ctx.lattice.step_s / TICK_S)) + brake
 
+    def _kernel_check(self, frs: FrsOccupancy, edges: EdgeChecker) -> BaselineCheck:
+        """``accept`` below as the compiled search's node check."""
+        ctx = self.ctx
+        return BaselineCheck(edges.kernel_check(), frs._scene, float(frs.psi_max), int(frs.n_ticks),
+                             int(round(ctx.lattice.step_s / TICK_S)), int(ctx.lattice.horizon_steps),
+                             float(ctx.lattice.step_s), float(TICK_S), float(ctx.limits.a_lon_min),
+                             np.ascontiguousarray(ctx.route.lane_start_s, dtype=np.float64),
+                             np.ascontiguousarray(ctx.route_lane_widths, dtype=np.float64), float(ctx.limits.width),
+                             ctx.game.kernel, ctx.game.kernel_observed(None, _NO_VEHICLES.t), float(_NO_VEHICLES.t))
+
     def play_open_loop(self, obs: Observation) -> Plan | None:
         ctx = self.ctx
         dt = ctx.lattice.step_s
@@ -149,7 +167,9 @@ class BaselinePlanner(ModeMachinePlanner):
                      partial(lane_penalties, ctx), max_expansions=self.max_expansions,
                      max_checks=self.max_checks,
                      seeds=planning_seeds(ctx, obs, self._previous_actions(obs)),
-                     tail_room=leader_room(ctx, obs), v_cap_many=ctx.speed_limits)
+                     tail_room=leader_room(ctx, obs), v_cap_many=ctx.speed_limits,
+                     compiled=CompiledSearch(ctx, obs, self._kernel_check(frs, edges), stop_line=False)
+                     if self.compiled else None)
         self.last_info = res.info()
         # without a fail-safe ending a partial plan is not a baseline plan
         return Plan.from_search(res, dt) if res.complete else None

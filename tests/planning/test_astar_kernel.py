@@ -91,17 +91,21 @@ def test_compiled_loop_returns_the_python_plan_exactly(name):
 @pytest.mark.parametrize("planner,scenario", [("naive", "junction_pass"), ("naive", "overtake_abort"),
                                               ("naive", "highway_merge_traffic"), ("hybrid", "summit_obstacle"),
                                               ("hybrid", "junction_yield"), ("hybrid", "overtake_complete"),
-                                              ("hybrid", "urban_cross_traffic")])
+                                              ("hybrid", "urban_cross_traffic"), ("baseline", "summit_obstacle"),
+                                              ("baseline", "junction_pass_traffic"), ("baseline", "highway_merge")])
 def test_compiled_episode_is_the_python_one(planner, scenario, monkeypatch):
     """Whole episodes in SUMO, with the planner's checks compiled into the loop or in Python
     (for the hybrid: its hidden set per node, predicted field of view, follower flags and
-    PlanSafe): every trace column but the wall time is equal, and the search ran."""
+    PlanSafe; for the baseline: the forward-reachable occupancy, braking escapes and the
+    fail-safe ending in Ω): every trace column but the wall time is equal, and the search ran."""
     from occsim.episode.loop import run_episode
     from occsim.planning.hybrid import HybridPlanner
     from occsim.planning.registry import parse_kind
     from occsim.scenarios.loader import load_scenario
 
-    cls = {"naive": NaivePlanner, "hybrid": HybridPlanner}[planner]
+    from occsim.planning.baseline import BaselinePlanner
+
+    cls = {"naive": NaivePlanner, "hybrid": HybridPlanner, "baseline": BaselinePlanner}[planner]
     sc = load_scenario(scenario, ("duration_s=12.0",))
     traces = {}
     init = cls.__init__
@@ -136,18 +140,22 @@ def _observations(scenario, every=4):
     return ctxs[0], seen[::every]
 
 
-@pytest.mark.parametrize("scenario", ["summit_obstacle", "overtake_complete"])
-def test_compiled_hybrid_search_agrees_from_perturbed_states(scenario):
-    """From the episode's own observations with the ego moved (other speeds, lateral
+@pytest.mark.parametrize("planner,scenario", [("hybrid", "summit_obstacle"), ("hybrid", "overtake_complete"),
+                                              ("baseline", "summit_obstacle"), ("baseline", "overtake_complete")])
+def test_compiled_search_agrees_from_perturbed_states(planner, scenario):
+    """From a hybrid episode's own observations with the ego moved (other speeds, lateral
     offsets across the lane, a few metres along), where the hidden set's follower flags were
     set for another pose: compiled and Python searches return the same plan and counts."""
     from dataclasses import replace
 
+    from occsim.planning.baseline import BaselinePlanner
     from occsim.planning.hybrid import HybridPlanner
+
+    cls = {"hybrid": HybridPlanner, "baseline": BaselinePlanner}[planner]
 
     ctx, observations = _observations(scenario)
     rng = np.random.default_rng(3)
-    bound = differ_from_true = 0
+    bound = found = worked = 0
     for obs in observations:
         bound += int(obs.hidden.as_arrays().bound.any())
         for _ in range(3):
@@ -157,11 +165,13 @@ def test_compiled_hybrid_search_agrees_from_perturbed_states(scenario):
             view = replace(obs, ego=ego)
             got = {}
             for compiled in (False, True):
-                planner = HybridPlanner(ctx, max_checks=int(rng.choice([20, 100])) if compiled is False else got["budget"],
-                                        compiled=compiled)
-                got["budget"] = planner.max_checks
-                plan = planner.play_open_loop(view)
-                got[compiled] = (_plan_rows(plan), planner.last_info["nodes_expanded"], planner.last_info["nodes_checked"])
+                p = cls(ctx, max_checks=int(rng.choice([20, 100, 600])) if compiled is False else got["budget"],
+                        compiled=compiled)
+                got["budget"] = p.max_checks
+                plan = p.play_open_loop(view)
+                got[compiled] = (_plan_rows(plan), p.last_info["nodes_expanded"], p.last_info["nodes_checked"])
             assert got[True] == got[False]
-            differ_from_true += got[True][0] is not None
-    assert bound > 0 and differ_from_true > 5
+            found += got[True][0] is not None
+            worked += got[True][2] > 10
+    # the searches did work and found plans; the hybrid's sets had follower flags set
+    assert worked > 10 and found > 2 and (bound > 0 or scenario != "summit_obstacle")

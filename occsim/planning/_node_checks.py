@@ -31,11 +31,10 @@ from occsim.game.kernels.binding import bound_row_kernel
 from occsim.game.kernels.context import KernelObserved, KernelShadows
 from occsim.game.kernels.omega import omega_ok
 from occsim.game.kernels.plan_safe import plan_safe_kernel
-from occsim.hidden.kernels.intervals import intervals_from_mask
 from occsim.hidden.kernels.layout import BOUND, BOUND_YES, HI, LANE, LO, OPEN, VHI
 from occsim.hidden.kernels.step import observe_step_kernel, step_kernel
 from occsim.perception.kernels.layout import OccluderArrays
-from occsim.perception.kernels.pose import one_pose
+from occsim.perception.kernels.cleared import cleared_runs
 from occsim.planning._clearance_kernels import edge_clear
 from occsim.planning._frs_kernels import poses_clear
 from occsim.planning._node_store import F_ALAT, F_ALON, F_L, F_S, F_T, F_V, F_VL, I_K
@@ -69,10 +68,9 @@ HYBRID_FIXED_FIELDS = (
     "a_max", "d_max", "delay", "ego_brake",   # follower duty: ODD [m/s^2], reaction [s], ego [m/s^2]
     "n_between", "tick",   # an edge's intermediate poses: how many, spacing [s]
     "dt",            # planning step [s]
-    # the predicted field of view: lane samples (SampleArrays), terrain (TerrainArrays),
-    # sensor height and range [m], h_min [m], angular bins, the samples' lane and arc length,
-    # the number of lanes
-    "smp", "ter", "height", "range", "h_min", "nbins", "sample_lane", "sample_s", "n_lanes",
+    # the predicted field of view: the planning context's lane samples, terrain and sensor
+    # (``PlanningContext.clearing``'s ClearingArrays)
+    "clearing",
     # the route path: vertex arc lengths (N,), per segment x, y, unit tangent (N-1, 4), vertex
     # elevations (N,); the sensor's offset forward of the footprint centre [m]
     "pss", "prow", "pz", "sensor_offset",
@@ -168,9 +166,10 @@ def _edge_ok(D, F, parent, child):
 
 @njit(cache=True)
 def _sensor(D, s, l):
-    """The sensor's (x, y, z) at route pose (s, l) (``PlanningContext.predicted_cleared``:
-    ``Polyline.point``, ``heading`` and ``elevation``, term for term)."""
-    pss, prow = D.fixed.pss, D.fixed.prow
+    """The sensor's (x, y) and the road's elevation under it at route pose (s, l)
+    (``PlanningContext.sensor_pose``: ``Polyline.point``, ``heading_at`` and ``elevation_at``,
+    term for term)."""
+    pss, prow, pz = D.fixed.pss, D.fixed.prow, D.fixed.pz
     k = np.searchsorted(pss, s, side="right") - 1
     k = min(max(k, 0), prow.shape[0] - 1)
     x0, y0, tx, ty = prow[k, 0], prow[k, 1], prow[k, 2], prow[k, 3]
@@ -180,7 +179,15 @@ def _sensor(D, s, l):
     if D.fixed.sensor_offset:
         h = math.atan2(ty, tx)
         x, y = x + D.fixed.sensor_offset * math.cos(h), y + D.fixed.sensor_offset * math.sin(h)
-    return x, y, np.interp(s, pss, D.fixed.pz)
+    n = pss.shape[0]
+    if s <= pss[0]:
+        z = pz[0]
+    elif s >= pss[n - 1]:
+        z = pz[n - 1]
+    else:
+        j = np.searchsorted(pss, s, side="right") - 1
+        z = pz[j] if pss[j] == s else (pz[j + 1] - pz[j]) / (pss[j + 1] - pss[j]) * (s - pss[j]) + pz[j]
+    return x, y, z
 
 
 @njit(cache=True)
@@ -188,13 +195,8 @@ def _predicted_cleared(D, s, l, k):
     """The lane intervals seen (or occupied) from route pose (s, l) with the occluders
     predicted for depth k (``PlanningContext.predicted_cleared``)."""
     x, y, z = _sensor(D, s, l)
-    n = D.fixed.smp.pts.shape[0]
-    visible = np.zeros(n, dtype=np.bool_)
-    occupied = np.zeros(n, dtype=np.bool_)
-    active = np.zeros(D.fixed.smp.blocks.shape[0], dtype=np.bool_)
     occ = OccluderArrays(D.occ_xy[k], D.occ_off[k], D.occ_veh[k], D.occ_convex[k], D.occ_box[k])
-    one_pose(x, y, z + D.fixed.height, D.fixed.range, D.fixed.h_min, D.fixed.smp, occ, D.fixed.ter, D.fixed.nbins, visible, occupied, active)
-    return intervals_from_mask(D.fixed.sample_lane, D.fixed.sample_s, visible | occupied, D.fixed.n_lanes)
+    return cleared_runs(x, y, z, D.fixed.clearing, occ)
 
 
 @njit(cache=True)

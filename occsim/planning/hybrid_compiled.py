@@ -10,16 +10,12 @@ import numpy as np
 from numba.typed import List
 
 from occsim.hidden import kernels as HK
-from occsim.perception.kernels.layout import SampleArrays, TerrainArrays
-from occsim.perception.terrain import Terrain
-from occsim.perception.visibility import BLOCK_SIZE, DEFAULT_BINS
 from occsim.planning._node_checks import HybridCheck, HybridFixed, reset_payloads
 from occsim.planning.base import Observation
 from occsim.planning.clearance import EdgeChecker
 from occsim.planning.context import PlanningContext
 from occsim.planning.threats import AdversaryReach, observed_bodies
 
-_FLAT = Terrain.flat()
 _KO_FLOATS = ("s", "v", "length", "width", "x", "y", "yaw")
 _ADV = (("lane", np.int64), ("lo", np.float64), ("hi", np.float64), ("v_hi", np.float64),
         ("open_rear", np.bool_), ("bound", np.bool_))
@@ -30,8 +26,6 @@ def hybrid_fixed(ctx: PlanningContext, model) -> HybridFixed:
     with the typed lists its searches keep their node payloads in."""
     game, spec = ctx.game, ctx.lattice
     tick = game.manoeuvres.dt
-    smp = ctx.samples
-    ter = _FLAT if ctx.terrain is None else ctx.terrain
     path = ctx.route.path
     prow = np.ascontiguousarray(np.column_stack([path.xy[:-1], path._tangent]).astype(np.float64))
     empty = np.zeros((HK.NCOL, 0))
@@ -39,10 +33,7 @@ def hybrid_fixed(ctx: PlanningContext, model) -> HybridFixed:
         game.kernel, game.work, model.kernel, model.cap, float(model.odd.a_max), float(model.odd.d_max),
         float(game.danger.follower_delay), abs(float(game.limits.a_lon_min)),
         int(round(spec.step_s / tick)) - 1, float(tick), float(spec.step_s),
-        SampleArrays(smp.xyz, smp.blocks, BLOCK_SIZE, smp.lane_of, len(smp.lane_ids), smp.s),
-        TerrainArrays(ter.xy, ter.offsets, ter.plane), float(ctx.sensor_height), float(ctx.sensor_range),
-        float(ctx.odd.h_min), int(DEFAULT_BINS), ctx.sample_lane, smp.s, int(len(ctx.graph)),
-        path.s, prow, path.z, float(ctx.sensor_offset),
+        ctx.clearing.kernel, path.s, prow, path.z, float(ctx.sensor_offset),
         List([empty]), List([0.0]), List([empty]), List([False]))
 
 

@@ -80,6 +80,7 @@ CLEARANCE = "occsim/planning/clearance.py"
 SIGNALS = "occsim/game/signals.py"
 FIXTURES = "tests/game/_game_fixtures.py"
 SAFE_SET = "occsim/game/safe_set.py"
+BINDING = "occsim/game/kernels/binding.py"
 
 MUTATIONS = (
     Mutation("accel_0.9", "PlanSafe's pursuer accelerates at 0.9 x a_max (box test, moving and stopped phases)",
@@ -95,6 +96,11 @@ MUTATIONS = (
                    "follower_stopping_point(his[i], vs[i], ODD(a_max=odd.a_max, d_max=1.1 * odd.d_max), delay, v_cap)"
                    " <= stop", 1),),
              tests=("tests/hidden/test_follower_history.py",)),
+    Mutation("duty_corner_kernel_1.1", "the same 10 % optimistic corner in the follower-flag kernel that the "
+             "tracker and the planners' nodes run (game/kernels/binding.py)",
+             (Edit(BINDING, "_follower_stop(S[HI, m], S[VHI, m], a_max, d_max, delay, v_cap) <= stop",
+                   "_follower_stop(S[HI, m], S[VHI, m], a_max, 1.1 * d_max, delay, v_cap) <= stop", 1),),
+             tests=("tests/game/test_binding_kernel.py",)),
     Mutation("red_stop_1.05", "a plan state at a red light counts as able to stop braking at 1.05 x |a_lon_min| "
              "(5 % optimistic)",
              (Edit(CLEARANCE, "v * v / (-2.0 * limits.a_lon_min) <= stop_s",

@@ -67,7 +67,7 @@ _SEEN = types.Tuple((types.int64, types.float64, types.float64))
 
 @njit(cache=True)
 def _max_progress(v0, v_cap, a_max, t):
-    # astar.max_progress
+    # progress.max_progress
     if v0 >= v_cap:
         return v_cap * t
     t_acc = min((v_cap - v0) / a_max, t)
@@ -76,7 +76,7 @@ def _max_progress(v0, v_cap, a_max, t):
 
 @njit(cache=True)
 def _time_to_stop_at(d, v0, v_cap, a, b):
-    # astar.time_to_stop_at
+    # progress.time_to_stop_at
     v0 = min(v0, v_cap)
     if d <= 0.0 or v0 * v0 / (2.0 * b) >= d:
         return v0 / b
@@ -195,7 +195,8 @@ def search_loop(root, step, E, D, seed_x, seed_a, seed_c):
                     break
                 generated += 1
                 F, I = _grow(F, I, n)
-                F[n, F_S], F[n, F_L], F[n, F_V], F[n, F_VL] = seed_x[q, k, 0], seed_x[q, k, 1], seed_x[q, k, 2], seed_x[q, k, 3]
+                F[n, F_S], F[n, F_L] = seed_x[q, k, 0], seed_x[q, k, 1]
+                F[n, F_V], F[n, F_VL] = seed_x[q, k, 2], seed_x[q, k, 3]
                 F[n, F_T] = F[node, F_T] + dt
                 F[n, F_G] = F[node, F_G] + seed_c[q, k]
                 F[n, F_ALON], F[n, F_ALAT] = seed_a[q, k, 0], seed_a[q, k, 1]

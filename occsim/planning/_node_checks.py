@@ -217,7 +217,8 @@ def _shadows(D, S, j):
         open_rear[i] = S[OPEN, i] > 0.5
         bound[i] = S[BOUND, i] == BOUND_YES
     for i in range(m):
-        lane[n + i], lo[n + i], hi[n + i], v_hi[n + i] = D.adv_lane[a0 + i], D.adv_lo[a0 + i], D.adv_hi[a0 + i], D.adv_vhi[a0 + i]
+        lane[n + i], lo[n + i] = D.adv_lane[a0 + i], D.adv_lo[a0 + i]
+        hi[n + i], v_hi[n + i] = D.adv_hi[a0 + i], D.adv_vhi[a0 + i]
         open_rear[n + i], bound[n + i] = D.adv_open[a0 + i], D.adv_bound[a0 + i]
     return KernelShadows(lane, lo, hi, v_hi, open_rear, bound)
 
@@ -263,9 +264,10 @@ def _hybrid_ok(D, F, I, parent, child):
     Sc = D.fixed.children[parent]
     prior = Sc
     if Sc.shape[1] > 0:
-        row = bound_row_kernel(D.fixed.C, Sc, D.fixed.cap, (F[child, F_S], F[child, F_L], F[child, F_V], F[child, F_VL]),
+        X = D.fixed
+        row = bound_row_kernel(X.C, Sc, X.cap, (F[child, F_S], F[child, F_L], F[child, F_V], F[child, F_VL]),
                                (F[parent, F_S], F[parent, F_L], F[parent, F_V], F[parent, F_VL], F[child, F_ALON],
-                                F[child, F_ALAT]), D.fixed.n_between, D.fixed.tick, D.fixed.a_max, D.fixed.d_max, D.fixed.delay, D.fixed.ego_brake)
+                                F[child, F_ALAT]), X.n_between, X.tick, X.a_max, X.d_max, X.delay, X.ego_brake)
         if not np.array_equal(row, Sc[BOUND]):
             prior = Sc.copy()
             prior[BOUND] = row

@@ -1,6 +1,6 @@
 """numba kernel: one search expansion's children (lattice kinematics, feasibility, progress
 cost, heuristic and duplicate keys) in one call. Reference: ``lattice.expand``,
-``astar.max_progress_many`` and ``lattice.node_key``, with the same arithmetic in the same order
+``progress.max_progress_many`` and ``lattice.node_key``, with the same arithmetic in the same order
 (the agreement test asserts equality)."""
 
 from __future__ import annotations

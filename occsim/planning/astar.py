@@ -22,6 +22,7 @@ from occsim.game.ego import EgoState
 from occsim.planning import _search_kernels as SK
 from occsim.planning import _seed_kernels as SEEDS
 from occsim.planning.lattice import LatticeSpec, node_key
+from occsim.planning.progress import max_progress, time_to_stop_at
 
 
 @dataclass(eq=False, slots=True)
@@ -65,21 +66,6 @@ class SearchResult:
                 "search_ms": self.elapsed_ms, "plan_complete": self.complete}
 
 
-def max_progress(v0: float, v_cap: float, a_max: float, t: float) -> float:
-    """Largest distance in ``t`` seconds from speed v0 accelerating at a_max up to v_cap."""
-    if v0 >= v_cap:
-        return v_cap * t
-    t_acc = min((v_cap - v0) / a_max, t)
-    return v0 * t_acc + 0.5 * a_max * t_acc ** 2 + v_cap * (t - t_acc)
-
-
-def max_progress_many(v0: np.ndarray, v_cap: float, a_max: float, t: float) -> np.ndarray:
-    """``max_progress`` for an array of start speeds (the reference of the heuristic in
-    ``_search_kernels.expand_children``)."""
-    t_acc = np.minimum(np.maximum(v_cap - v0, 0.0) / a_max, t)
-    return np.where(v0 >= v_cap, v_cap * t, v0 * t_acc + 0.5 * a_max * t_acc ** 2 + v_cap * (t - t_acc))
-
-
 def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callable[[float], float],
            a_max: float, accept: Callable[[Node, EgoState, tuple[float, float]], tuple[bool, object]],
            penalty: Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray],
@@ -119,9 +105,10 @@ def search(root: EgoState, spec: LatticeSpec, actions: np.ndarray, v_cap: Callab
 
     ``stop_line(final_state)``: the room [m] to the next place where the ego may have to stop
     (the creep stop line of a junction; on a junction's foe lane, the line of the next conflict
-    after it; inf where none follows), since past it nothing is known yet. It caps the tail's credit too, and a plan also pays ``ARRIVAL_COST``
-    per second it would still need to come to rest there (``time_to_stop_at``; at most ``tail_s``, so that the term is
-    continuous where the cap starts to bind and vanishes at the line): all plans that can reach
+    after it; inf where none follows), since past it nothing is known yet. It caps the tail's
+    credit too, and a plan also pays ``ARRIVAL_COST`` per second it would still need to come to
+    rest there (``progress.time_to_stop_at``; at most ``tail_s``, so that the term is continuous
+    where the cap starts to bind and vanishes at the line): all plans that can reach
     the line within the tail would otherwise be worth the same progress, and a plan that waits
     and then accelerates (never carried out, since the next replan waits again) would win as
     often as one that moves now (``tail_cost``).
@@ -141,23 +128,6 @@ ARRIVAL_COST = 2.0
 # [m] how far below zero a plan's tail cost can come by rounding, with room to spare (it is
 # cap * tail_s less a reach of at most max_progress, plus an arrival cost >= 0: off by ulps)
 TAIL_SLACK = 1e-6
-
-
-def time_to_stop_at(d: float, v0: float, v_cap: float, a: float, b: float) -> float:
-    """Least time [s] to come to rest exactly ``d`` metres ahead from speed v0, accelerating at
-    ``a`` up to v_cap and braking at ``b`` (both positive); v0 / b when braking now already
-    takes more than d. Arriving *at rest* is what counts at a stop line: there the ego looks,
-    and a plan still moving fast far from the line gets there no sooner than one that crept
-    up to it."""
-    v0 = min(v0, v_cap)
-    if d <= 0.0 or v0 * v0 / (2.0 * b) >= d:
-        return v0 / b
-    vp = ((2.0 * a * b * d + b * v0 * v0) / (a + b)) ** 0.5
-    if vp <= v_cap:
-        return (vp - v0) / a + vp / b
-    d_acc = (v_cap * v_cap - v0 * v0) / (2.0 * a)
-    d_brk = v_cap * v_cap / (2.0 * b)
-    return (v_cap - v0) / a + (d - d_acc - d_brk) / v_cap + v_cap / b
 
 
 def seed_actions(seeds, n_steps: int) -> np.ndarray:
@@ -180,7 +150,8 @@ class _Search:
                  max_checks, tail_room, v_cap_many, stop_line=None, compiled=None):
         self.t0 = time.perf_counter()
         self.root, self.spec, self.actions, self.a_max = root, spec, actions, a_max
-        self.v_cap, self.v_cap_many, self.accept, self.penalty, self.tail_room = v_cap, v_cap_many, accept, penalty, tail_room
+        self.v_cap, self.v_cap_many, self.accept = v_cap, v_cap_many, accept
+        self.penalty, self.tail_room = penalty, tail_room
         self.stop_line = stop_line
         self.compiled = compiled
         self.max_expansions, self.max_checks = max_expansions, max_checks

@@ -50,7 +50,8 @@ class CompiledSearch:
         line = stop_lines(ctx) if self.stop_line else np.zeros(1)
         return AK.SearchEnv(
             int(n_steps), int(max_expansions), int(max_checks),
-            np.ascontiguousarray(ctx.limit_starts, dtype=np.float64), np.ascontiguousarray(ctx.limit_values, dtype=np.float64),
+            np.ascontiguousarray(ctx.limit_starts, dtype=np.float64),
+            np.ascontiguousarray(ctx.limit_values, dtype=np.float64),
             np.ascontiguousarray(ctx.route.lane_start_s, dtype=np.float64),
             np.ascontiguousarray(ctx.route_lane_widths, dtype=np.float64), float(ctx.limits.width / 2),
             float(spec.tail_s), float(-min(spec.a_lon)), bool(len(o) > 0), ld, float(ctx.limits.length / 2),

@@ -63,7 +63,8 @@ def hybrid_check(ctx: PlanningContext, obs: Observation, edges: EdgeChecker, rea
     _, a_base = _runs([a.lane for a in advs], np.int64)
     kos = [game.kernel_observed(obs.obstacles, times[j], as_seen_then=True) for j in depths]
     ko_lane = np.ascontiguousarray(np.stack([np.asarray(k.lane, dtype=np.int64) for k in kos]))
-    ko = [np.ascontiguousarray(np.stack([np.asarray(getattr(k, f), dtype=np.float64) for k in kos])) for f in _KO_FLOATS]
+    ko = [np.ascontiguousarray(np.stack([np.asarray(getattr(k, f), dtype=np.float64) for k in kos]))
+          for f in _KO_FLOATS]
     ko_dt = np.array([float(k.dt) for k in kos])
     occs = [ctx.predicted_occluders(times[j] - obs.t, obs.obstacles).kernel_arrays() for j in depths]
     occ = [np.ascontiguousarray(np.stack([getattr(c, f) for c in occs])) for f in ("xy", "off", "veh", "convex", "box")]

@@ -110,7 +110,8 @@ def test_compiled_episode_is_the_python_one(planner, scenario, monkeypatch):
     traces = {}
     init = cls.__init__
     for compiled in (False, True):
-        monkeypatch.setattr(cls, "__init__", lambda self, ctx, *a, _c=compiled, **k: init(self, ctx, *a, compiled=_c, **k))
+        monkeypatch.setattr(cls, "__init__",
+                            lambda self, ctx, *a, _c=compiled, **k: init(self, ctx, *a, compiled=_c, **k))
         traces[compiled] = run_episode(sc, parse_kind(planner), seed=0).trace
     cols = [c for c in traces[False].columns if c != "plan_ms"]
     assert traces[True][cols].equals(traces[False][cols])

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from occsim.game.ego import EgoLimits, EgoState
-from occsim.planning.astar import max_progress, search, time_to_stop_at
+from occsim.planning.astar import search
+from occsim.planning.progress import max_progress, time_to_stop_at
 from occsim.planning.seeds import constant_seeds, creep_seeds
 from occsim.planning.base import integrate
 from occsim.planning.lattice import LatticeSpec, edge_actions, expand, rollout_edge
@@ -227,7 +228,7 @@ def test_lazy_checks_every_plan_node_passed_one_and_the_budget_caps_them():
 
 def test_expansion_kernel_agrees_exactly_with_the_numpy_reference():
     from occsim.planning._search_kernels import SearchStep, expand_children
-    from occsim.planning.astar import max_progress_many
+    from occsim.planning.progress import max_progress_many
     from occsim.planning.lattice import node_key
 
     spec = LatticeSpec()

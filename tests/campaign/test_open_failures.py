@@ -1,6 +1,7 @@
 """Safe-planner collisions the campaign found that are not fixed yet, replayed from
-``experiments/open_failure_*.toml`` as strict xfails: each fails loudly the day it stops
-colliding (then it moves to a ``campaign_failure_*.toml`` regression case)."""
+``experiments/open_failure_*.toml``, each marked as expected to fail with strict=True: it
+fails loudly the day it stops colliding (then it moves to a ``campaign_failure_*.toml``
+regression case)."""
 
 from pathlib import Path
 
